@@ -12,6 +12,7 @@ BUILD_PACKAGES=(
   libeigen3-dev libusb-1.0-0-dev libmodbus-dev libhidapi-dev
   libimgui-dev libglfw3-dev libgl-dev libopencv-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libexpected-dev libspdlog-dev libfmt-dev
+  libhdf5-dev
 )
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
@@ -19,6 +20,7 @@ TEST_PACKAGES=(
   libumockdev-dev umockdev
   mbpoll python3-pymodbus
   xvfb xauth libgl1-mesa-dri fonts-dejavu-core
+  python3-h5py
 )
 
 install_packages() {

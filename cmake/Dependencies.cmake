@@ -14,6 +14,7 @@ find_package(fmt REQUIRED)                             # libfmt-dev
 find_package(spdlog REQUIRED)                          # libspdlog-dev
 find_package(CLI11 REQUIRED)                           # libcli11-dev
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)  # libopencv-dev
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)  # libhdf5-dev (serial C API: series recorder)
 
 # Device access (only driver sources use these)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)   # libusb-1.0-0-dev
@@ -40,4 +41,5 @@ if(RAMANBENCH_BUILD_TESTS)
   find_program(NPM_EXECUTABLE npm)                     # interoperability tests (jcampconverter)
   find_program(NODE_EXECUTABLE node)
   find_program(XVFB_RUN xvfb-run)                      # xvfb (GUI render tests)
+  find_program(H5PY_PYTHON3 python3 HINTS /usr/bin)    # python3-h5py (series files read by h5py)
 endif()

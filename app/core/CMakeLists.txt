@@ -7,3 +7,5 @@ ramanbench_module(core
 if(TARGET ramanbench_instruments)
   target_link_libraries(ramanbench_core PUBLIC ramanbench::instruments)
 endif()
+# The series recorder writes HDF5 through the serial C API.
+target_link_libraries(ramanbench_core PRIVATE PkgConfig::HDF5)

@@ -12,6 +12,9 @@ foreach(_lib calibration instruments)
     target_link_libraries(ramanbench-bench PRIVATE ramanbench::${_lib})
   endif()
 endforeach()
+if(TARGET ramanbench_core)
+  target_link_libraries(ramanbench-bench PRIVATE ramanbench::core)  # series recorder benchmarks
+endif()
 set_target_properties(ramanbench-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # A short smoke run under ctest proves every benchmark still runs; figures come from a full run.
 add_test(NAME bench.smoke COMMAND ramanbench-bench --benchmark_min_time=0.001 --benchmark_filter=.)

@@ -1,0 +1,64 @@
+// HDF5 ids, the library lock and error messages (hdf5_support.hpp).
+#include "hdf5_support.hpp"
+
+#include <fmt/core.h>
+
+#include <vector>
+
+namespace ramanbench::core::series::h5 {
+
+std::mutex& library_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+LibraryLock::LibraryLock() : lock_(library_mutex()) { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+herr_t Id::reset() {
+  if (id_ < 0) return 0;
+  herr_t rc = 0;
+  switch (H5Iget_type(id_)) {
+    case H5I_FILE: rc = H5Fclose(id_); break;
+    case H5I_DATASET: rc = H5Dclose(id_); break;
+    case H5I_DATASPACE: rc = H5Sclose(id_); break;
+    case H5I_DATATYPE: rc = H5Tclose(id_); break;
+    case H5I_ATTR: rc = H5Aclose(id_); break;
+    case H5I_GENPROP_LST: rc = H5Pclose(id_); break;
+    case H5I_GROUP: rc = H5Gclose(id_); break;
+    default: break;
+  }
+  id_ = H5I_INVALID_HID;
+  return rc;
+}
+
+namespace {
+
+herr_t collect(unsigned /*n*/, const H5E_error2_t* e, void* data) {
+  auto* out = static_cast<std::vector<std::string>*>(data);
+  out->emplace_back(e->desc ? e->desc : "");
+  return 0;
+}
+
+}  // namespace
+
+Error error(const std::filesystem::path& path, std::string_view what, Errc code) {
+  std::vector<std::string> descs;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect, &descs);
+  H5Eclear2(H5E_DEFAULT);
+  // The innermost entry of a failed write is the file driver's, with the system's reason:
+  // "... errno = 28, error message = 'No space left on device', ...".
+  std::string reason;
+  for (const auto& d : descs) {
+    const auto at = d.find("error message = '");
+    if (at != std::string::npos) {
+      const auto start = at + 17;
+      reason = d.substr(start, d.find('\'', start) - start);
+      break;
+    }
+  }
+  if (reason.empty() && !descs.empty()) reason = descs.front();
+  if (reason.empty()) reason = "HDF5 call failed";
+  return Error{code, fmt::format("{}: {}: {}", path.string(), what, reason)};
+}
+
+}  // namespace ramanbench::core::series::h5
