@@ -1,12 +1,25 @@
 // The HDF5 series writer (layout in series_writer.hpp). Frames are collected in contiguous
 // block buffers; each block is one hyperslab write per dataset followed by H5Fflush, so
 // between blocks the file on disk is complete and the library holds nothing unwritten.
+//
+// A full disk must not cost the frames already written. HDF5 rewrites its superblock (which
+// records the end of the file) in place at offset 0, so a flush that runs out of space after
+// that write leaves a file the library refuses to open ("truncated file"). So the space a
+// block needs is reserved with posix_fallocate before the library touches the file: when the
+// disk is full that reservation fails and the file stays as the last block left it. HDF5
+// accepts a file longer than its recorded end and allocates from that end, i.e. into the
+// reserved space; close truncates the file to the recorded end again.
+#include <fcntl.h>
 #include <fmt/core.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <cstring>
 
 #include "hdf5_support.hpp"
+#include "posix_file.hpp"
 #include "ramanbench/core/series/series_writer.hpp"
 #include "ramanbench/version.hpp"
 
@@ -122,6 +135,10 @@ class Hdf5SeriesWriter final : public SeriesWriter {
     if (error_) return tl::unexpected(*error_);
     if (seq_.empty() || !file_.valid()) return {};
     h5::LibraryLock lock;
+    if (auto r = reserve_space(); !r) {
+      error_ = Error{r.error().code, fmt::format("{} ({} frames kept)", r.error().message, frames_)};
+      return tl::unexpected(*error_);
+    }
     const auto first = static_cast<hsize_t>(frames_);
     const auto rows = static_cast<hsize_t>(seq_.size());
     const auto px = static_cast<hsize_t>(pixels_);
@@ -158,11 +175,17 @@ class Hdf5SeriesWriter final : public SeriesWriter {
     if (!file_.valid()) return error_ ? Result<void>(tl::unexpected(*error_)) : Result<void>{};
     auto r = flush();
     h5::LibraryLock lock;
+    hsize_t end = 0;
+    const bool known_end = H5Fget_filesize(file_.get(), &end) >= 0;
     spectra_.reset();
     raw_ds_.reset();
     seq_ds_.reset();
     t_ds_.reset();
     const herr_t rc = file_.reset();
+    // Hand back the space reserved and not used (the file closed consistent at `end`).
+    if (rc >= 0 && known_end && reserve_fd_ >= 0 && ::ftruncate(reserve_fd_, static_cast<off_t>(end)) == 0) bytes_ = end;
+    if (reserve_fd_ >= 0) ::close(reserve_fd_);
+    reserve_fd_ = -1;
     if (!r) return r;
     if (rc < 0) return tl::unexpected(h5::error(path_, "close failed"));
     return {};
@@ -175,6 +198,31 @@ class Hdf5SeriesWriter final : public SeriesWriter {
   [[nodiscard]] std::uint64_t next_sequence() const override { return next_seq_; }
 
  private:
+  // Makes sure the file has room past HDF5's recorded end for the block in hand: its chunks
+  // and a generous allowance for the B-tree nodes and object headers a flush may add.
+  Result<void> reserve_space() {
+    if (reserve_fd_ < 0) {
+      reserve_fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+      if (reserve_fd_ < 0) return tl::unexpected(errno_error(path_, "cannot open to reserve space", errno));
+    }
+    hsize_t end = 0;
+    if (H5Fget_filesize(file_.get(), &end) < 0) return tl::unexpected(h5::error(path_, "cannot read the file size"));
+    const std::uint64_t rows = seq_.size();
+    const std::uint64_t need = rows * pixels_ * (sizeof(double) + (store_raw_ ? sizeof(std::uint16_t) : 0)) +
+                               2 * block_ * 16 * sizeof(double) + 64 * 1024;
+    struct stat st {};
+    if (::fstat(reserve_fd_, &st) != 0) return tl::unexpected(errno_error(path_, "cannot stat", errno));
+    const std::uint64_t target = end + need;
+    if (static_cast<std::uint64_t>(st.st_size) >= target) return {};
+    const int rc = ::posix_fallocate(reserve_fd_, 0, static_cast<off_t>(target));
+    if (rc != 0) {
+      // Give back what a partial reservation took, so the file ends where HDF5 expects.
+      (void)::ftruncate(reserve_fd_, std::max(st.st_size, static_cast<off_t>(end)));
+      return tl::unexpected(errno_error(path_, "no space for the next block", rc));
+    }
+    return {};
+  }
+
   void update_size() {
     hsize_t size = 0;
     if (H5Fget_filesize(file_.get(), &size) >= 0) bytes_ = size;
@@ -193,6 +241,7 @@ class Hdf5SeriesWriter final : public SeriesWriter {
   std::uint64_t bytes_ = 0;
   std::uint64_t next_seq_ = 0;
   std::optional<Error> error_;
+  int reserve_fd_ = -1;
 };
 
 }  // namespace
