@@ -17,16 +17,16 @@
 namespace ramanbench::core::series {
 
 struct SeriesOptions {
-  std::optional<std::uint64_t> frames;                 // stop after this many frames, and/or
-  std::optional<std::chrono::milliseconds> duration;   // after this long (steady clock); one is required
+  std::optional<std::uint64_t> frames{};               // stop after this many frames, and/or
+  std::optional<std::chrono::milliseconds> duration{}; // after this long (steady clock); one is required
   std::chrono::microseconds integration{1000};         // set on the device before the first frame
-  std::filesystem::path out;                           // the series file (must not exist)
-  std::optional<SeriesFormat> format;                  // default: from out's extension
-  std::optional<double> excitation_nm;                 // metadata; default: the device's own
-  std::optional<double> power_mw;                      // metadata (the laser is driven elsewhere)
-  instruments::AcquireOptions acquire;
-  SeriesWriterOptions writer;
-  SeriesRecorderOptions recorder;
+  std::filesystem::path out{};                         // the series file (must not exist)
+  std::optional<SeriesFormat> format{};                // default: from out's extension
+  std::optional<double> excitation_nm{};               // metadata; default: the device's own
+  std::optional<double> power_mw{};                    // metadata (the laser is driven elsewhere)
+  instruments::AcquireOptions acquire{};
+  SeriesWriterOptions writer{};
+  SeriesRecorderOptions recorder{};
 };
 
 struct SeriesReport {
