@@ -1,0 +1,114 @@
+// What a SIGKILL in the middle of a series leaves: a child process records known frames as
+// fast as a 100 µs exposure would give them and reports its progress through a pipe; the
+// test kills it by pid at a different point each round and reads the file back. It must be
+// readable and hold a contiguous prefix of the frames, bit for bit.
+#include <gtest/gtest.h>
+
+#include <poll.h>
+#include <signal.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <thread>
+
+#include "ramanbench/core/series/series_recorder.hpp"
+#include "ramanbench/test_support.hpp"
+#include "series_support.hpp"
+
+using namespace ramanbench;
+using namespace ramanbench::core::series;
+using ramanbench::core::series::test::known_frame;
+using ramanbench::core::series::test::known_metadata;
+
+namespace {
+
+constexpr std::size_t k_pixels = 256;
+constexpr std::size_t k_block = 16;
+
+[[noreturn]] void record_until_killed(const std::filesystem::path& path, int progress_fd) {
+  auto format = series_format_from_path(path);
+  auto w = open_series_writer(*format, path, known_metadata(k_pixels), {.block_frames = k_block});
+  if (!w) _exit(10);
+  SeriesRecorder rec(std::move(*w), k_pixels, {.ring_capacity = 1024, .flush_interval = std::chrono::milliseconds(50)});
+  rec.start();
+  std::uint64_t reported = 0;
+  for (std::uint64_t s = 0;; ++s) {
+    if (!rec.push(known_frame(s, k_pixels).view())) _exit(11);
+    const auto written = rec.stats().frames_written;
+    if (written != reported) {
+      reported = written;
+      const char beat = 'w';
+      if (write(progress_fd, &beat, 1) != 1) _exit(12);
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(100));  // the exposure of a fast device
+  }
+}
+
+// Waits (generously) for `beats` progress reports from the child.
+bool wait_for_progress(int fd, int beats) {
+  for (int seen = 0; seen < beats;) {
+    pollfd p{fd, POLLIN, 0};
+    if (poll(&p, 1, 60'000) <= 0) return false;
+    char buf[64];
+    const ssize_t n = read(fd, buf, sizeof buf);
+    if (n <= 0) return false;
+    seen += static_cast<int>(n);
+  }
+  return true;
+}
+
+// RAMANBENCH_SERIES_KILL_ROUNDS raises the number of kills for a longer soak.
+int rounds() {
+  const char* env = std::getenv("RAMANBENCH_SERIES_KILL_ROUNDS");
+  return env ? std::max(1, std::atoi(env)) : 12;
+}
+
+class SeriesKill : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SeriesKill, KilledRecorderLeavesAReadablePrefix) {
+  ramanbench::test::TempDir dir;
+  for (int round = 0; round < rounds(); ++round) {
+    const auto path = dir / (std::to_string(round) + GetParam());
+    int fds[2];
+    ASSERT_EQ(pipe(fds), 0);
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      close(fds[0]);
+      record_until_killed(path, fds[1]);
+    }
+    close(fds[1]);
+    const bool progressed = wait_for_progress(fds[0], 1 + round % 5);
+    // Not a wait for anything: it moves the kill to a different point of the write cycle
+    // (a block is collected over ~2 ms here), so some kills land inside a block write.
+    std::this_thread::sleep_for(std::chrono::microseconds((round * 397) % 2500));
+    ASSERT_EQ(kill(pid, SIGKILL), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    close(fds[0]);
+    ASSERT_TRUE(progressed) << "round " << round << ": the child made no progress";
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "round " << round << " status " << status;
+
+    auto c = read_series(path);
+    ASSERT_TRUE(c) << "round " << round << ": " << c.error().what();
+    ASSERT_GE(c->frames(), 1u) << "round " << round;
+    for (std::size_t i = 0; i < c->frames(); ++i) {
+      const auto f = known_frame(i, k_pixels);
+      ASSERT_EQ(c->seq[i], i) << "round " << round;
+      ASSERT_EQ(std::memcmp(&c->t_s[i], &f.t_s, sizeof(double)), 0) << "round " << round << " row " << i;
+      ASSERT_EQ(std::memcmp(&c->counts[i * k_pixels], f.counts.data(), k_pixels * sizeof(double)), 0)
+          << "round " << round << " row " << i;
+      if (!c->raw.empty()) {
+        ASSERT_EQ(std::memcmp(&c->raw[i * k_pixels], f.raw.data(), k_pixels * sizeof(std::uint16_t)), 0)
+            << "round " << round << " row " << i;
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, SeriesKill, ::testing::Values(".h5", ".csv"),
+                         [](const ::testing::TestParamInfo<const char*>& p) {
+                           return std::string(std::string_view(p.param) == ".h5" ? "Hdf5" : "Csv");
+                         });
+
+}  // namespace
