@@ -3,7 +3,9 @@
 // (RLIMIT_FSIZE in a child process) that keeps every frame written before it.
 #include <gtest/gtest.h>
 
+#include <sched.h>
 #include <signal.h>
+#include <sys/mount.h>
 
 #include <cstring>
 #include <fstream>
@@ -190,6 +192,49 @@ TEST_P(SeriesWriterFormats, FullDiskStopsWithAnErrorNamingTheFileAndKeepsEarlier
   expect_known_frames(*c, c->frames(), with_raw());
   EXPECT_FALSE(c->cut_last_line);
   EXPECT_NE(message.find(std::to_string(c->frames()) + " frames kept"), std::string::npos) << message;
+}
+
+TEST_P(SeriesWriterFormats, FullTmpfsStopsWithNoSpaceLeftAndKeepsEarlierFrames) {
+  // A real ENOSPC: a 512 KiB tmpfs mounted in a private mount namespace of a child process
+  // (needs CAP_SYS_ADMIN; skipped without it), so nothing stays mounted after the test.
+  ramanbench::test::TempDir dir;
+  const auto mount_point = dir / "small";
+  std::filesystem::create_directory(mount_point);
+  const auto path = mount_point / file(dir).filename().string();
+  const auto format = GetParam();
+  const bool with_raw_counts = with_raw();
+  auto [rc, message] = ramanbench::core::series::test::run_in_child_capture([&](int fd) {
+    if (unshare(CLONE_NEWNS) != 0 || mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0 ||
+        mount("tmpfs", mount_point.c_str(), "tmpfs", 0, "size=512k") != 0)
+      return 77;
+    auto w = open_series_writer(format, path, known_metadata(k_pixels), {.block_frames = 4});
+    if (!w) return 11;
+    std::string error;
+    for (std::uint64_t s = 0; s < 100000 && error.empty(); ++s)
+      if (auto r = (*w)->append(known_frame(s, k_pixels).view()); !r) error = r.error().what();
+    (void)(*w)->close();
+    if (error.empty()) return 12;
+    auto c = read_series(path);
+    if (!c) {
+      ramanbench::core::series::test::write_to(fd, error + "\n" + c.error().what());
+      return 13;
+    }
+    for (std::size_t i = 0; i < c->frames(); ++i) {
+      const auto f = known_frame(i, k_pixels);
+      if (c->seq[i] != i || std::memcmp(&c->counts[i * k_pixels], f.counts.data(), k_pixels * sizeof(double)) != 0 ||
+          (with_raw_counts && std::memcmp(&c->raw[i * k_pixels], f.raw.data(), k_pixels * 2) != 0))
+        return 14;
+    }
+    ramanbench::core::series::test::write_to(fd, error + "\n" + std::to_string(c->frames()));
+    return 0;
+  });
+  if (rc == 77) GTEST_SKIP() << "cannot mount a tmpfs here (needs CAP_SYS_ADMIN)";
+  ASSERT_EQ(rc, 0) << message;
+  EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("No space left on device"), std::string::npos) << message;
+  const auto kept = message.substr(message.rfind('\n') + 1);
+  EXPECT_GE(std::stoul(kept), 4u) << message;
+  EXPECT_NE(message.find(kept + " frames kept"), std::string::npos) << message;
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, SeriesWriterFormats, ::testing::Values(SeriesFormat::hdf5, SeriesFormat::csv),

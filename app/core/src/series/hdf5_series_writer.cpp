@@ -84,6 +84,7 @@ class Hdf5SeriesWriter final : public SeriesWriter {
   Result<void> create(const SeriesMetadata& meta) {
     file_ = h5::Id(H5Fcreate(path_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT));
     if (!file_.valid()) return tl::unexpected(h5::error(path_, "cannot create the series file"));
+    created_ = true;
     const auto px = static_cast<hsize_t>(pixels_);
     const auto rows = static_cast<hsize_t>(block_);
     spectra_ = create_extendible(file_.get(), "spectra", H5T_IEEE_F64LE, 2, px, rows);
@@ -195,6 +196,7 @@ class Hdf5SeriesWriter final : public SeriesWriter {
   [[nodiscard]] std::uint64_t frames_written() const override { return frames_; }
   [[nodiscard]] std::uint64_t bytes_written() const override { return bytes_; }
   [[nodiscard]] std::uint64_t pending_frames() const override { return seq_.size(); }
+  [[nodiscard]] bool created() const { return created_; }
   [[nodiscard]] std::uint64_t next_sequence() const override { return next_seq_; }
 
  private:
@@ -242,6 +244,7 @@ class Hdf5SeriesWriter final : public SeriesWriter {
   std::uint64_t next_seq_ = 0;
   std::optional<Error> error_;
   int reserve_fd_ = -1;
+  bool created_ = false;
 };
 
 }  // namespace
@@ -258,9 +261,10 @@ Result<std::unique_ptr<SeriesWriter>> open_hdf5_series_writer(const std::filesys
     r = w->create(meta);
   }
   if (!r) {
+    const bool ours = w->created();  // never remove a file that was there before
     w.reset();
     std::error_code ec;
-    if (r.error().message.find("cannot create the series file") == std::string::npos) std::filesystem::remove(path, ec);
+    if (ours) std::filesystem::remove(path, ec);
     return tl::unexpected(r.error());
   }
   return std::unique_ptr<SeriesWriter>(std::move(w));

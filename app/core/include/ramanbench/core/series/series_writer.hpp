@@ -18,7 +18,8 @@
 // Between blocks the library holds no unwritten state (block write, then H5Fflush), which is
 // what lets a SIGKILL between blocks leave a readable file; HDF5 1.10 has no SWMR here, so a
 // kill during the block write itself may leave that block unreadable (tests/series checks
-// what a kill leaves).
+// what a kill leaves). HDF5 1.10 locks a file while it is open for writing, so other
+// programs (h5py) open the series once it is closed or its writer is gone.
 //
 // CSV layout: `# RamanBench series`, `# key: value` lines (format, instrument, serial,
 // integration_ms, excitation_nm, power_mw, start_time_utc, software_version, pixels, x_unit),
