@@ -45,7 +45,7 @@ class SeriesRecorder {
   Result<PushOutcome> push(const SeriesFrameView& frame);
 
   // Drains the ring, closes the writer and joins its thread. The stats, or the writer's error.
-  // Idempotent (later calls return the same).
+  // Idempotent (later calls return the same). Called from the producer's thread, like push().
   Result<SeriesStats> finish();
 
   [[nodiscard]] SeriesStats stats() const;  // any thread
