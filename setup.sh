@@ -12,6 +12,7 @@ BUILD_PACKAGES=(
   libeigen3-dev libusb-1.0-0-dev libmodbus-dev libhidapi-dev
   libimgui-dev libglfw3-dev libgl-dev libopencv-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libexpected-dev libspdlog-dev libfmt-dev
+  zlib1g-dev
 )
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev

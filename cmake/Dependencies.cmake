@@ -11,6 +11,7 @@ find_package(nlohmann_json 3.10 REQUIRED)              # nlohmann-json3-dev
 find_package(tomlplusplus 3 REQUIRED)                  # libtomlplusplus-dev
 find_package(tl-expected 1.0 REQUIRED)                 # libexpected-dev
 find_package(fmt REQUIRED)                             # libfmt-dev
+find_package(ZLIB REQUIRED)                            # zlib1g-dev (gzip logs of shared/data/ins)
 find_package(spdlog REQUIRED)                          # libspdlog-dev
 find_package(CLI11 REQUIRED)                           # libcli11-dev
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)  # libopencv-dev

@@ -16,6 +16,7 @@ void add_process_command(CLI::App& root, CommandRun& run);
 void add_ins_command(CLI::App& root, CommandRun& run);
 void add_simulate_ai_command(CLI::App& root, CommandRun& run);
 void add_calibrate_command(CLI::App& root, CommandRun& run);
+void add_orientation_command(CLI::App& root, CommandRun& run);
 void add_gui_command(CLI::App& root, CommandRun& run);
 void add_laser_command(CLI::App& root, CommandRun& run);
 void add_sim_command(CLI::App& root, CommandRun& run);

@@ -9,6 +9,7 @@
 #include "cli/ins_plots.hpp"
 #include "ramanbench/calibration/ins_outage_eval.hpp"
 #include "ramanbench/calibration/ins_trajectory_csv.hpp"
+#include "ramanbench/calibration/raw_log_reader.hpp"
 #include "ramanbench/spectra/atomic_file.hpp"
 
 namespace ramanbench::cli {
@@ -52,9 +53,21 @@ int run_ins_command(const InsArgs& a) {
     if (!p) return report_error("ins", p.error().message);
     outages.push_back(*p);
   }
-  auto imu = ins::read_imu_text(a.imu);
+  // A gzip file (by its magic bytes) is a raw log: the IMU csv with its .tag.gz beside it, or a
+  // gzipped .pos; anything else is the converted text.
+  Result<std::vector<ins::ImuRecord>> imu = fail(Errc::invalid_argument, "");
+  if (ins::is_gzip_file(a.imu)) {
+    auto raw = ins::read_raw_imu(a.imu);
+    if (!raw) return report_error("ins", raw.error().message);
+    fmt::print("{}: raw log, {} samples, GPS week {}, tick stretch {:+.1f} ppm (from {})\n", a.imu,
+               raw->records.size(), raw->gps_week, (raw->stretch - 1.0) * 1e6,
+               ins::time_tag_path_for(a.imu).string());
+    imu = std::move(raw->records);
+  } else {
+    imu = ins::read_imu_text(a.imu);
+  }
   if (!imu) return report_error("ins", imu.error().message);
-  auto gnss = ins::read_rtklib_pos(a.gnss);
+  auto gnss = ins::is_gzip_file(a.gnss) ? ins::read_rtklib_pos_gz(a.gnss) : ins::read_rtklib_pos(a.gnss);
   if (!gnss) return report_error("ins", gnss.error().message);
 
   auto run = ins::run_ins(*imu, *gnss, cfg, outages);
@@ -109,10 +122,11 @@ void add_ins_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<InsArgs>();
   CLI::App* cmd = root.add_subcommand("ins", "INS/GNSS reference trajectory (15-state EKF) from an IMU text file and "
                                              "an RTKLIB .pos file, with simulated GNSS outages");
-  cmd->add_option("--imu", args->imu, "IMU text file: gps_sow wx wy wz [rad/s] fx fy fz [m/s^2] (IMU axes)")
+  cmd->add_option("--imu", args->imu, "IMU text file: gps_sow wx wy wz [rad/s] fx fy fz [m/s^2] (IMU axes), or the raw "
+                  "IMU.csv.gz (g, deg/s, tick) with IMU.csv.tag.gz beside it")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--gnss", args->gnss, "RTKLIB .pos solution file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--gnss", args->gnss, "RTKLIB .pos solution file (or .pos.gz)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Trajectory CSV for simulate-ai (written atomically)")->required();
   cmd->add_option("--outage", args->outages, "Withhold GNSS for START:DURATION s (START after the first IMU sample)");
   cmd->add_option("--config", args->config, "Settings file (key = value; see calibration/INS.md)")

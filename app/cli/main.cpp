@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   cli::add_ins_command(app, run);
   cli::add_simulate_ai_command(app, run);
   cli::add_calibrate_command(app, run);
+  cli::add_orientation_command(app, run);
   cli::add_gui_command(app, run);
   cli::add_laser_command(app, run);
   cli::add_sim_command(app, run);

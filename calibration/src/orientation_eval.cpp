@@ -1,6 +1,7 @@
 // Orientation-accuracy evaluation (see orientation_eval.hpp).
 #include "ramanbench/calibration/orientation_eval.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/core.h>
 
@@ -15,10 +16,12 @@ std::vector<double> ai_measured_rate(std::span<const double> reference_rate_rad_
   return out;
 }
 
-Result<std::vector<double>> axis_rate_from_attitude(std::span<const double> t_s,
-                                                    std::span<const Eigen::Vector3d> euler_rad,
-                                                    const Eigen::Vector3d& axis_b,
-                                                    const Eigen::Vector3d& omega_in_ned) {
+namespace {
+
+// omega_in_at(k) is the navigation-frame rate for the interval between samples k-1 and k.
+template <class OmegaIn>
+Result<std::vector<double>> axis_rate_impl(std::span<const double> t_s, std::span<const Eigen::Vector3d> euler_rad,
+                                           const Eigen::Vector3d& axis_b, OmegaIn omega_in_at) {
   const std::size_t n = t_s.size();
   if (n < 2 || euler_rad.size() != n)
     return fail(Errc::invalid_argument, "orientation: need >= 2 attitude samples with one time each");
@@ -33,7 +36,7 @@ Result<std::vector<double>> axis_rate_from_attitude(std::span<const double> t_s,
     const Eigen::Matrix3d c = dcm_bn_from_euler(euler_rad[k].x(), euler_rad[k].y(), euler_rad[k].z());
     const Eigen::AngleAxisd aa(c_prev.transpose() * c);
     const Eigen::Matrix3d c_mid = c_prev * Eigen::AngleAxisd(0.5 * aa.angle(), aa.axis()).toRotationMatrix();
-    interval[k - 1] = aa.angle() * aa.axis() / dt + c_mid.transpose() * omega_in_ned;
+    interval[k - 1] = aa.angle() * aa.axis() / dt + c_mid.transpose() * omega_in_at(k);
     c_prev = c;
   }
   std::vector<double> out(n);
@@ -45,6 +48,25 @@ Result<std::vector<double>> axis_rate_from_attitude(std::span<const double> t_s,
     out[k] = axis_b.dot(w0 * interval[k - 1] + w1 * interval[k]) / (w0 + w1);
   }
   return out;
+}
+
+}  // namespace
+
+Result<std::vector<double>> axis_rate_from_attitude(std::span<const double> t_s,
+                                                    std::span<const Eigen::Vector3d> euler_rad,
+                                                    const Eigen::Vector3d& axis_b,
+                                                    const Eigen::Vector3d& omega_in_ned) {
+  return axis_rate_impl(t_s, euler_rad, axis_b, [&](std::size_t) { return omega_in_ned; });
+}
+
+Result<std::vector<double>> axis_rate_from_attitude(std::span<const double> t_s,
+                                                    std::span<const Eigen::Vector3d> euler_rad,
+                                                    const Eigen::Vector3d& axis_b,
+                                                    std::span<const Eigen::Vector3d> omega_in_ned) {
+  if (omega_in_ned.size() != t_s.size())
+    return fail(Errc::invalid_argument, "orientation: need one omega_in per attitude sample");
+  return axis_rate_impl(t_s, euler_rad, axis_b,
+                        [&](std::size_t k) -> Eigen::Vector3d { return 0.5 * (omega_in_ned[k - 1] + omega_in_ned[k]); });
 }
 
 std::vector<double> integrate_rate(std::span<const double> t_s, std::span<const double> rate_rad_s, double angle0_rad) {
@@ -92,6 +114,30 @@ Result<OrientationComparison> compare_orientation(std::span<const double> t_s,
     return fail(Errc::numerical, "orientation: the uncalibrated error is zero, so no improvement can be stated");
   c.improvement_pct = 100.0 * (1.0 - c.rms_calibrated_rad / c.rms_uncalibrated_rad);
   return c;
+}
+
+ErrorBudget error_budget(std::span<const double> t_s, std::span<const double> reference_angle_rad,
+                         const AiAxisParams& truth, const AiAxisParams& estimate) {
+  ErrorBudget b;
+  const std::size_t n = std::min(t_s.size(), reference_angle_rad.size());
+  if (n == 0) return b;
+  const double scale = (truth.scale_error - estimate.scale_error) / (1.0 + estimate.scale_error);
+  const double bias = (truth.bias_rad_s - estimate.bias_rad_s) / (1.0 + estimate.scale_error);
+  double s_scale = 0, s_bias = 0, s_total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e_scale = scale * (reference_angle_rad[i] - reference_angle_rad[0]);
+    const double e_bias = bias * (t_s[i] - t_s[0]);
+    s_scale += e_scale * e_scale;
+    s_bias += e_bias * e_bias;
+    s_total += (e_scale + e_bias) * (e_scale + e_bias);
+    b.scale_end_rad = e_scale;
+    b.bias_end_rad = e_bias;
+  }
+  const double dn = static_cast<double>(n);
+  b.scale_rms_rad = std::sqrt(s_scale / dn);
+  b.bias_rms_rad = std::sqrt(s_bias / dn);
+  b.total_rms_rad = std::sqrt(s_total / dn);
+  return b;
 }
 
 }  // namespace ramanbench::calibration::ins

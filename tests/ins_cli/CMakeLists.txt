@@ -26,7 +26,7 @@ file(WRITE ${_out}/gnss_empty.pos "%  GPST latitude(deg) longitude(deg) height(m
 file(WRITE ${_out}/bad.cfg "# settings\nimu_time_offset_s = -0.125\nlever = [0, 0, 1]\n")
 
 function(ins_cli_test name exit)
-  cmake_parse_arguments(ARG "" "STDOUT;STDERR;MAX_LINES" "COMMAND" ${ARGN})
+  cmake_parse_arguments(ARG "" "STDOUT;STDERR;MAX_LINES;SETUP;REQUIRES" "COMMAND" ${ARGN})
   set(_args -DEXIT=${exit})
   if(DEFINED ARG_STDOUT)
     list(APPEND _args "-DSTDOUT_MATCH=${ARG_STDOUT}")
@@ -41,6 +41,12 @@ function(ins_cli_test name exit)
   add_test(NAME ins_cli.${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${_cmd}" ${_args}
            -P ${CMAKE_SOURCE_DIR}/tests/cli/expect_exit.cmake)
   set_tests_properties(ins_cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
+  if(DEFINED ARG_SETUP)
+    set_tests_properties(ins_cli.${name} PROPERTIES FIXTURES_SETUP ${ARG_SETUP})
+  endif()
+  if(DEFINED ARG_REQUIRES)
+    set_tests_properties(ins_cli.${name} PROPERTIES FIXTURES_REQUIRED ${ARG_REQUIRES})
+  endif()
 endfunction()
 
 ins_cli_test(help 0 COMMAND ins --help STDOUT "--outage")
@@ -63,4 +69,50 @@ if(EXISTS ${_imu})
   add_test(NAME ins_cli.drive0708_header
            COMMAND ${CMAKE_COMMAND} -DFILE=${_out}/traj.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/check_header.cmake)
   set_tests_properties(ins_cli.drive0708_header PROPERTIES DEPENDS ins_cli.drive0708 LABELS cli)
+endif()
+
+# The raw logs: the full 549 s drive from the gzipped IMU csv (with its time tags) and .pos;
+# corrupt and truncated gzip are covered by calibration/test/ins_raw_reader_test.cpp.
+set(_raw ${_drive}/raw)
+if(EXISTS ${_raw}/imu_1934.csv.gz)
+  ins_cli_test(raw_full 0 COMMAND ins --imu ${_raw}/imu_1934.csv.gz --gnss ${_raw}/gnss_1934_sf.pos.gz
+               --out ${_out}/traj_raw.csv --outage 400:10
+               STDOUT "raw log, 54860 samples, GPS week 2374, tick stretch \\+25[0-9]\\.[0-9] ppm.*54860 rows.*outage 400.0:10.0 s: at its end horizontal")
+endif()
+
+# The orientation evaluation (calibration.md 5.9) on the shipped data, end to end:
+# ins -> simulate-ai -> calibrate -> orientation, for both shipped scenarios.
+set(_assets ${CMAKE_SOURCE_DIR}/assets)
+if(EXISTS ${_imu})
+  ins_cli_test(orient_traj 0 SETUP orient_traj COMMAND ins --imu ${_imu} --gnss ${_gnss} --out ${_out}/orient_traj.csv
+               STDOUT "30000 rows")
+  foreach(_s butterfly_drive0708 mach_zehnder_drive0708)
+    set(_toml ${_assets}/scenarios/${_s}.toml)
+    ins_cli_test(orient_sim_${_s} 0 REQUIRES orient_traj SETUP orient_sim_${_s}
+                 COMMAND simulate-ai --trajectory ${_out}/orient_traj.csv --scenario ${_toml} --out ${_out}/${_s}_shots.csv
+                 STDOUT "shots")
+    ins_cli_test(orient_cal_${_s} 0 REQUIRES orient_sim_${_s} SETUP orient_cal_${_s}
+                 COMMAND calibrate --measurements ${_out}/${_s}_shots.csv --scenario ${_toml} --out ${_out}/${_s}.json
+                 STDOUT "converged")
+    string(REPLACE ";" "|" _cmd "${_exe};orientation;--trajectory;${_out}/orient_traj.csv;--scenario;${_toml};--result;${_out}/${_s}.json;--plots;${_out}/orient_${_s};--out;${_out}/orient_${_s}.csv")
+    add_test(NAME ins_cli.orientation_${_s}
+             COMMAND ${CMAKE_COMMAND} "-DCMD=${_cmd}" -DRESULT=${_out}/${_s}.json -DTOL=5
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_orientation.cmake)
+    set_tests_properties(ins_cli.orientation_${_s} PROPERTIES LABELS cli TIMEOUT 300 FIXTURES_REQUIRED orient_cal_${_s})
+  endforeach()
+  set(_bfly ${_assets}/scenarios/butterfly_drive0708.toml)
+  # Bad input: keys missing from R.json, not JSON, a result of another sensor.
+  file(WRITE ${_out}/r_missing.json "{\"geometry\": \"butterfly\", \"eps_k\": {\"value\": 1e-6, \"sigma\": 1e-6}}\n")
+  file(WRITE ${_out}/r_broken.json "{\"geometry\": \"butterfly\", \n")
+  ins_cli_test(orientation_missing_key 1 REQUIRES orient_traj
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly} --result ${_out}/r_missing.json
+               MAX_LINES 1 STDERR "r_missing.json: missing key 'bias_rad_s'")
+  ins_cli_test(orientation_not_json 1 REQUIRES orient_traj
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly} --result ${_out}/r_broken.json
+               MAX_LINES 1 STDERR "r_broken.json: not JSON")
+  ins_cli_test(orientation_other_sensor 1 REQUIRES orient_cal_mach_zehnder_drive0708
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly}
+                       --result ${_out}/mach_zehnder_drive0708.json
+               MAX_LINES 1 STDERR "mach_zehnder_drive0708.json: geometry 'mach_zehnder' but .*butterfly_drive0708.toml has 'butterfly'")
+  ins_cli_test(orientation_help 0 COMMAND orientation --help STDOUT "--result")
 endif()

@@ -32,6 +32,13 @@ Result<std::vector<double>> axis_rate_from_attitude(std::span<const double> t_s,
                                                     const Eigen::Vector3d& axis_b,
                                                     const Eigen::Vector3d& omega_in_ned = Eigen::Vector3d::Zero());
 
+// Same, with omega_in given per sample (Earth rate plus the transport rate of a moving
+// vehicle); the interval between samples k-1 and k uses the mean of the two.
+Result<std::vector<double>> axis_rate_from_attitude(std::span<const double> t_s,
+                                                    std::span<const Eigen::Vector3d> euler_rad,
+                                                    const Eigen::Vector3d& axis_b,
+                                                    std::span<const Eigen::Vector3d> omega_in_ned);
+
 // Trapezoid integral of a rate series, starting at angle0_rad.
 std::vector<double> integrate_rate(std::span<const double> t_s, std::span<const double> rate_rad_s,
                                    double angle0_rad = 0);
@@ -52,5 +59,16 @@ Result<OrientationComparison> compare_orientation(std::span<const double> t_s,
                                                   std::span<const double> reference_angle_rad,
                                                   const AiAxisParams& calibrated,
                                                   const AiAxisParams& uncalibrated = {});
+
+// The error budget of one parameter set against the truth, by the closed form of the
+// single-axis model: the corrected rate integrates to theta + e(t) with
+// e(t) = (eps - eps_hat)/(1 + eps_hat) (theta(t) - theta(0)) + (b - b_hat)/(1 + eps_hat) (t - t0).
+struct ErrorBudget {
+  double scale_rms_rad = 0, bias_rms_rad = 0;  // RMS of each term on its own
+  double scale_end_rad = 0, bias_end_rad = 0;  // each term at the last sample
+  double total_rms_rad = 0;                    // RMS of their sum
+};
+ErrorBudget error_budget(std::span<const double> t_s, std::span<const double> reference_angle_rad,
+                         const AiAxisParams& truth, const AiAxisParams& estimate);
 
 }  // namespace ramanbench::calibration::ins
