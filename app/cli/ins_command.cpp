@@ -10,6 +10,7 @@
 #include "ramanbench/calibration/ins_outage_eval.hpp"
 #include "ramanbench/calibration/ins_trajectory_csv.hpp"
 #include "ramanbench/calibration/raw_log_reader.hpp"
+#include "ramanbench/calibration/trajectory.hpp"
 #include "ramanbench/spectra/atomic_file.hpp"
 
 namespace ramanbench::cli {
@@ -18,7 +19,8 @@ namespace {
 namespace ins = calibration::ins;
 
 struct InsArgs {
-  std::string imu, gnss, out, config, plots;
+  std::string imu, gnss, out, config, plots, truth;
+  double truth_step_s = 0.01;
   std::vector<std::string> outages;
   std::vector<double> sweeps;
   double sweep_start_s = 60, sweep_spacing_s = 10;
@@ -38,7 +40,23 @@ void print_stats(const ins::InsRun& run) {
              s.static_end_t_s - t0, s.heading_t_s - t0, s.heading_correction_rad / ins::k_deg, s.nis_pos_mean);
 }
 
+// With a truth record there is nothing to estimate: the trajectory is what a perfect IMU
+// would have measured along it (calibration.md section 6, truth option), for simulate-ai.
+int run_truth_command(const InsArgs& a) {
+  namespace cal = calibration;
+  auto nav = cal::read_truth_nav(a.truth);
+  if (!nav) return report_error("ins", nav.error().message);
+  auto traj = cal::trajectory_from_truth_nav(*nav, a.truth_step_s);
+  if (!traj) return report_error("ins", traj.error().message);
+  if (auto w = write_file_atomic(a.out, cal::format_trajectory_csv(*traj)); !w)
+    return report_error("ins", w.error().message);
+  fmt::print("{}: {} truth records -> {} rows every {} s over {:.1f} s (rates from the truth attitude) -> {}\n",
+             a.truth, nav->size(), traj->size(), a.truth_step_s, traj->t_s.back() - traj->t_s.front(), a.out);
+  return 0;
+}
+
 int run_ins_command(const InsArgs& a) {
+  if (!a.truth.empty()) return run_truth_command(a);
   ins::InsConfig cfg;
   if (!a.config.empty()) {
     auto text = read_file(a.config);
@@ -122,11 +140,10 @@ void add_ins_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<InsArgs>();
   CLI::App* cmd = root.add_subcommand("ins", "INS/GNSS reference trajectory (15-state EKF) from an IMU text file and "
                                              "an RTKLIB .pos file, with simulated GNSS outages");
-  cmd->add_option("--imu", args->imu, "IMU text file: gps_sow wx wy wz [rad/s] fx fy fz [m/s^2] (IMU axes), or the raw "
+  auto* imu = cmd->add_option("--imu", args->imu, "IMU text file: gps_sow wx wy wz [rad/s] fx fy fz [m/s^2] (IMU axes), or the raw "
                   "IMU.csv.gz (g, deg/s, tick) with IMU.csv.tag.gz beside it")
-      ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--gnss", args->gnss, "RTKLIB .pos solution file (or .pos.gz)")->required()->check(CLI::ExistingFile);
+  auto* gnss = cmd->add_option("--gnss", args->gnss, "RTKLIB .pos solution file (or .pos.gz)")->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Trajectory CSV for simulate-ai (written atomically)")->required();
   cmd->add_option("--outage", args->outages, "Withhold GNSS for START:DURATION s (START after the first IMU sample)");
   cmd->add_option("--config", args->config, "Settings file (key = value; see calibration/INS.md)")
@@ -138,7 +155,19 @@ void add_ins_command(CLI::App& root, CommandRun& run) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--sweep-spacing", args->sweep_spacing_s, "Spacing of sweep outage starts, s (default 10)")
       ->check(CLI::PositiveNumber);
-  cmd->callback([args, &run] { run = [args] { return run_ins_command(*args); }; });
+  cmd->add_option("--truth", args->truth,
+                  "Instead of --imu/--gnss: a KF-GINS truth.nav, written as the trajectory a perfect IMU would give")
+      ->check(CLI::ExistingFile)
+      ->excludes(imu)
+      ->excludes(gnss);
+  cmd->add_option("--truth-step", args->truth_step_s, "Sample step of the --truth trajectory, s (default 0.01)")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([args, &run] {
+    // --imu and --gnss are required unless --truth replaces them (a usage error, exit code 2).
+    if (args->truth.empty() && args->imu.empty()) throw CLI::RequiredError("--imu");
+    if (args->truth.empty() && args->gnss.empty()) throw CLI::RequiredError("--gnss");
+    run = [args] { return run_ins_command(*args); };
+  });
 }
 
 }  // namespace ramanbench::cli

@@ -96,7 +96,7 @@ if(EXISTS ${_imu})
                  STDOUT "converged")
     string(REPLACE ";" "|" _cmd "${_exe};orientation;--trajectory;${_out}/orient_traj.csv;--scenario;${_toml};--result;${_out}/${_s}.json;--plots;${_out}/orient_${_s};--out;${_out}/orient_${_s}.csv")
     add_test(NAME ins_cli.orientation_${_s}
-             COMMAND ${CMAKE_COMMAND} "-DCMD=${_cmd}" -DRESULT=${_out}/${_s}.json -DTOL=5
+             COMMAND ${CMAKE_COMMAND} "-DCMD=${_cmd}" -DRESULT=${_out}/${_s}.json -DSERIES=${_out}/orient_${_s}.csv
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_orientation.cmake)
     set_tests_properties(ins_cli.orientation_${_s} PROPERTIES LABELS cli TIMEOUT 300 FIXTURES_REQUIRED orient_cal_${_s})
   endforeach()
@@ -113,6 +113,36 @@ if(EXISTS ${_imu})
   ins_cli_test(orientation_other_sensor 1 REQUIRES orient_cal_mach_zehnder_drive0708
                COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly}
                        --result ${_out}/mach_zehnder_drive0708.json
-               MAX_LINES 1 STDERR "mach_zehnder_drive0708.json: geometry 'mach_zehnder' but .*butterfly_drive0708.toml has 'butterfly'")
+               MAX_LINES 1 STDERR "mach_zehnder_drive0708.json: geometry 'mach-zehnder' but .*butterfly_drive0708.toml has 'butterfly'")
+  # Same geometry, other priors: a result of another sensor of the same kind.
+  file(WRITE ${_out}/r_other_prior.json "{\"geometry\": \"butterfly\", \"eps_k\": {\"value\": 1e-6, \"sigma\": 1e-7}, "
+             "\"bias_rad_s\": {\"value\": 1e-6, \"sigma\": 1e-7}, \"parameters\": {\"k_eff_per_m\": {\"prior\": "
+             "{\"value\": 16105000.0}}, \"bias_rad_s\": {\"prior\": {\"value\": 0.0}}}}\n")
+  ins_cli_test(orientation_other_prior 1 REQUIRES orient_traj
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly} --result ${_out}/r_other_prior.json
+               MAX_LINES 1 STDERR "r_other_prior.json: prior k_eff_per_m 16105000 but .*butterfly_drive0708.toml \\[nominal\\] has 16105607.7")
   ins_cli_test(orientation_help 0 COMMAND orientation --help STDOUT "--result")
+endif()
+
+# The same chain on KF-GINS dataset 2's truth attitude (no IMU file ships; the trajectory is
+# what a perfect IMU would give along the truth): ins --truth -> simulate-ai -> calibrate ->
+# orientation against truth.nav itself, which adds the truth-attitude comparison.
+set(_nav ${RAMANBENCH_SHARED_DIR}/data/ins/kfgins_matlab_dataset2/truth.nav)
+if(EXISTS ${_nav})
+  set(_bfly ${_assets}/scenarios/butterfly_drive0708.toml)
+  ins_cli_test(d2_traj 0 SETUP d2_traj COMMAND ins --truth ${_nav} --out ${_out}/d2_traj.csv
+               STDOUT "3882 truth records -> 35288 rows every 0.01 s")
+  ins_cli_test(d2_sim 0 REQUIRES d2_traj SETUP d2_sim
+               COMMAND simulate-ai --trajectory ${_out}/d2_traj.csv --scenario ${_bfly} --out ${_out}/d2_shots.csv
+               STDOUT "shots")
+  ins_cli_test(d2_cal 0 REQUIRES d2_sim SETUP d2_cal
+               COMMAND calibrate --measurements ${_out}/d2_shots.csv --scenario ${_bfly} --out ${_out}/d2.json
+               STDOUT "converged")
+  string(REPLACE ";" "|" _cmd "${_exe};orientation;--trajectory;${_nav};--scenario;${_bfly};--result;${_out}/d2.json;--plots;${_out}/orient_d2;--out;${_out}/orient_d2.csv")
+  add_test(NAME ins_cli.orientation_d2
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${_cmd}" -DRESULT=${_out}/d2.json -DSERIES=${_out}/orient_d2.csv
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_orientation.cmake)
+  set_tests_properties(ins_cli.orientation_d2 PROPERTIES LABELS cli TIMEOUT 300 FIXTURES_REQUIRED d2_cal)
+  ins_cli_test(truth_excludes_imu 2 COMMAND ins --truth ${_nav} --imu ${_imu} --out ${_out}/x.csv
+               MAX_LINES 1 STDERR "--imu excludes --truth")
 endif()

@@ -1,9 +1,11 @@
-# Runs `ramanbench orientation` (CMD, arguments joined by '|') and checks its figures against
-# bounds derived from the truth: the calibrated RMS is below the uncalibrated one; the
-# improvement is inside (0, 100) % and equals, within 0.5 points, the closed-form figure the
-# command prints; and it is within TOL points of the value predicted from R.json alone by the
-# bias residuals (RESULT: the calibrate JSON, whose "truth" section holds truth and error), so
-# a wrong sign, unit or axis in the command shows up. The scale term's share is what TOL allows.
+# Runs `ramanbench orientation` (CMD, arguments joined by '|', writing its series to SERIES)
+# and checks it against what R.json alone implies (RESULT: the calibrate output, whose
+# "truth" section holds the simulator's true k_eff and bias). For the single-axis model the
+# angle error of a parameter set is exactly
+#   e(t) = (k_true - k)/k (theta(t) - theta(0)) + (b_true - b)/(1 + eps) (t - t0),
+# so the calibrated and uncalibrated angles in SERIES must follow it sample by sample, and
+# the printed improvement must equal the RMS ratio it gives. When R.json marks the bias and
+# k_eff as calibrated, the calibrated RMS must also be below the uncalibrated one.
 string(REPLACE "|" ";" command "${CMD}")
 execute_process(COMMAND ${command} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -13,33 +15,39 @@ set(num "[-+0-9.eE]+")
 if(NOT out MATCHES "vs integrated reference rate \\(simulator truth\\): RMS uncalibrated (${num}) mrad \\(max ${num}\\), calibrated (${num}) mrad \\(max ${num}\\): improvement (${num}) % \\(paper: 35 %\\)")
   message(FATAL_ERROR "no comparison line in:\n${out}")
 endif()
-set(rms_unc ${CMAKE_MATCH_1})
-set(rms_cal ${CMAKE_MATCH_2})
 set(impr ${CMAKE_MATCH_3})
-if(NOT out MATCHES "improvement predicted from the residual errors: (${num}) %")
-  message(FATAL_ERROR "no prediction line in:\n${out}")
-endif()
-set(pred ${CMAKE_MATCH_1})
-
-file(READ ${RESULT} json)
-string(JSON b_truth GET "${json}" truth bias_rad_s truth)
-string(JSON b_err GET "${json}" truth bias_rad_s error)       # estimate - truth
-string(JSON b_prior GET "${json}" parameters bias_rad_s prior value)
-
 # cmake has no floating-point arithmetic; python3 is on every CI machine (python3-pymodbus).
-set(py "")
-foreach(v rms_unc rms_cal impr pred b_truth b_err b_prior)
-  string(APPEND py "${v}=${${v}}\n")
-endforeach()
 find_program(PYTHON3 python3 REQUIRED)
-string(APPEND py "
-bias_only = 100.0 * (1.0 - abs(b_err) / abs(b_truth - b_prior))
+set(py "
+import csv, json, math
+r = json.load(open(r'${RESULT}'))
+p, tr = r['parameters'], r['truth']
+k_hat, eps_hat, b_hat = r['k_eff_per_m']['value'], r['eps_k']['value'], r['bias_rad_s']['value']
+k_true, b_true = tr['k_eff_per_m']['truth'], tr['bias_rad_s']['truth']
+k_nom, b_nom = p['k_eff_per_m']['prior']['value'], p['bias_rad_s']['prior']['value']
+one_eps_nom = (1 + eps_hat) * k_nom / k_hat
+a_cal, c_cal = (k_true - k_hat) / k_hat, (b_true - b_hat) / (1 + eps_hat)
+a_unc, c_unc = (k_true - k_nom) / k_nom, (b_true - b_nom) / one_eps_nom
+rows = list(csv.DictReader(open(r'${SERIES}')))
+t0, th0 = float(rows[0]['t']), float(rows[0]['theta_ref'])
+s_cal = s_unc = worst = 0.0
+for row in rows:
+    t, th = float(row['t']) - t0, float(row['theta_ref']) - th0
+    e_cal, e_unc = a_cal * th + c_cal * t, a_unc * th + c_unc * t
+    got_cal = float(row['theta_calibrated']) - float(row['theta_ref'])
+    got_unc = float(row['theta_uncalibrated']) - float(row['theta_ref'])
+    worst = max(worst, abs(got_cal - e_cal), abs(got_unc - e_unc))
+    s_cal += e_cal * e_cal; s_unc += e_unc * e_unc
+pred = 100 * (1 - math.sqrt(s_cal / s_unc))
+impr = ${impr}
+print('improvement %.2f %%, from R.json %.2f %%; worst sample deviation %.3g rad over %d samples' % (impr, pred, worst, len(rows)))
 bad = []
-if not (rms_cal < rms_unc): bad.append('calibrated RMS %g >= uncalibrated %g' % (rms_cal, rms_unc))
-if not (0.0 < impr < 100.0): bad.append('improvement %g %% outside (0, 100)' % impr)
-if abs(impr - pred) > 0.5: bad.append('improvement %g %% vs closed form %g %%' % (impr, pred))
-if abs(impr - bias_only) > ${TOL}: bad.append('improvement %g %% vs %g %% from the R.json bias residuals (tolerance ${TOL})' % (impr, bias_only))
-print('improvement %.2f %%, closed form %.2f %%, from R.json bias residuals %.2f %%' % (impr, pred, bias_only))
+if worst > 1e-8: bad.append('angles deviate from the closed form by %g rad' % worst)
+if abs(impr - pred) > 0.1: bad.append('printed improvement %g %% vs %g %% from R.json' % (impr, pred))
+if p['k_eff_per_m']['calibrated'] and p['bias_rad_s']['calibrated']:
+    if not (0 < impr < 100): bad.append('calibrated run, yet improvement %g %% is outside (0, 100)' % impr)
+else:
+    print('bias or k_eff not calibrated in R.json: no gain required')
 if bad:
     print('; '.join(bad)); raise SystemExit(1)
 ")
