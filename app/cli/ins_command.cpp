@@ -94,6 +94,16 @@ int run_ins_command(const InsArgs& a) {
     return report_error("ins", w.error().message);
   fmt::print("{}: {} rows -> {}\n", a.imu, run->rows.size(), a.out);
   print_stats(*run);
+  if (run->states > ins::k_ins_states) {
+    const ins::ImuErrors& e = run->final_errors;
+    const ins::ImuErrors& sd = run->final_errors_sigma;
+    fmt::print("21 states: gyro scale [{:+.2e}, {:+.2e}, {:+.2e}] +- [{:.1e}, {:.1e}, {:.1e}], accelerometer scale "
+               "[{:+.2e}, {:+.2e}, {:+.2e}] +- [{:.1e}, {:.1e}, {:.1e}]; b_a [{:+.3f}, {:+.3f}, {:+.3f}] m/s^2\n",
+               e.gyro_scale.x(), e.gyro_scale.y(), e.gyro_scale.z(), sd.gyro_scale.x(), sd.gyro_scale.y(),
+               sd.gyro_scale.z(), e.accel_scale.x(), e.accel_scale.y(), e.accel_scale.z(), sd.accel_scale.x(),
+               sd.accel_scale.y(), sd.accel_scale.z(), e.accel_bias_m_s2.x(), e.accel_bias_m_s2.y(),
+               e.accel_bias_m_s2.z());
+  }
 
   for (const ins::OutageResult& r : ins::outage_results(*run, outages)) {
     if (!r.valid) {

@@ -203,9 +203,9 @@ std::string series_csv(const ins::OrientationComparison& c, std::span<const doub
   std::string s = "t,omega_ref,omega_ai,theta_ref,theta_uncalibrated,theta_calibrated";
   s += att ? ",theta_attitude\n" : "\n";
   for (std::size_t i = 0; i < c.t_s.size(); ++i) {
-    s += fmt::format("{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", c.t_s[i], rate_ref[i], rate_ai[i], c.reference_rad[i],
+    s += fmt::format("{:.6f},{:.9g},{:.9g},{:.12g},{:.12g},{:.12g}", c.t_s[i], rate_ref[i], rate_ai[i], c.reference_rad[i],
                      c.uncalibrated_rad[i], c.calibrated_rad[i]);
-    s += att ? fmt::format(",{:.9g}\n", att->reference_rad[i]) : "\n";
+    s += att ? fmt::format(",{:.12g}\n", att->reference_rad[i]) : "\n";
   }
   return s;
 }

@@ -64,6 +64,11 @@ Result<InsConfig> parse_ins_config(std::string_view text, std::string_view name,
       {"heading_speed_m_s", &c.heading_speed_m_s},
       {"min_static_s", &c.min_static_s},
       {"max_imu_gap_s", &c.max_imu_gap_s},
+      {"gyro_scale_sigma", &c.noise.gyro_scale_sigma},
+      {"accel_scale_sigma", &c.noise.accel_scale_sigma},
+      {"scale_tau_s", &c.noise.scale_tau_s},
+      {"init_gyro_scale_sigma", &c.init_gyro_scale_sigma},
+      {"init_accel_scale_sigma", &c.init_accel_scale_sigma},
   };
   std::map<std::string, Eigen::Vector3d*, std::less<>> vectors{
       {"mount_euler_deg", &c.mount_euler_deg},
@@ -73,6 +78,7 @@ Result<InsConfig> parse_ins_config(std::string_view text, std::string_view name,
   std::map<std::string, bool*, std::less<>> flags{
       {"use_gnss_velocity", &c.use_gnss_velocity},
       {"use_float_fixes", &c.use_float_fixes},
+      {"scale_factors", &c.scale_factors},
   };
   int line_no = 0;
   std::size_t pos = 0;
@@ -107,7 +113,9 @@ Result<InsConfig> parse_ins_config(std::string_view text, std::string_view name,
                         c.noise.gyro_bias_sigma_rad_s > 0 && c.noise.accel_bias_sigma_m_s2 > 0 &&
                         c.noise.gyro_bias_tau_s > 0 && c.noise.accel_bias_tau_s > 0 && c.max_imu_gap_s > 0 &&
                         c.heading_speed_m_s > c.static_speed_m_s && c.gnss_pos_sigma_floor_m > 0 &&
-                        c.gnss_vel_sigma_floor_m_s > 0 && c.nhc_sigma_m_s >= 0 && c.nhc_interval_s > 0;
+                        c.gnss_vel_sigma_floor_m_s > 0 && c.nhc_sigma_m_s >= 0 && c.nhc_interval_s > 0 &&
+                        c.noise.gyro_scale_sigma > 0 && c.noise.accel_scale_sigma > 0 && c.noise.scale_tau_s > 0 &&
+                        c.init_gyro_scale_sigma > 0 && c.init_accel_scale_sigma > 0;
   if (!positive)
     return fail(Errc::invalid_argument, fmt::format("{}: noise, time constants, sigma floors and gaps must be > 0, "
                                                     "heading_speed_m_s > static_speed_m_s", name));

@@ -3,6 +3,8 @@
 // those equations: dr' = -w_en x dr + dtheta x v + dv;
 // dv' = C df + f^n x phi - (2 w_ie + w_en) x dv + v x (2 dw_ie + dw_en) + dg;
 // phi' = -w_in x phi + dw_in - C dw_ib.
+// With scale factors (21 states), omega_raw = (1 + s_g) omega + b_g, so dw_ib = db_g +
+// diag(omega) ds_g and df = db_a + diag(f) ds_a.
 #include "ramanbench/calibration/ins_filter.hpp"
 
 #include <Eigen/Cholesky>
@@ -22,32 +24,41 @@ bool finite(const NavState& s) {
 }
 
 // F X for the error dynamics' block pattern (zero blocks skipped; the bias blocks are diagonal).
-InsCovariance sparse_f_times(const InsCovariance& f, const InsCovariance& x) {
-  InsCovariance out;
-  const auto rows = [&](int i) { return x.middleRows<3>(i); };
-  out.middleRows<3>(k_pos_id) = f.block<3, 3>(k_pos_id, k_pos_id) * rows(k_pos_id) + rows(k_vel_id);
-  out.middleRows<3>(k_vel_id) = f.block<3, 3>(k_vel_id, k_pos_id) * rows(k_pos_id) +
-                                f.block<3, 3>(k_vel_id, k_vel_id) * rows(k_vel_id) +
-                                f.block<3, 3>(k_vel_id, k_att_id) * rows(k_att_id) +
-                                f.block<3, 3>(k_vel_id, k_ba_id) * rows(k_ba_id);
-  out.middleRows<3>(k_att_id) = f.block<3, 3>(k_att_id, k_pos_id) * rows(k_pos_id) +
-                                f.block<3, 3>(k_att_id, k_vel_id) * rows(k_vel_id) +
-                                f.block<3, 3>(k_att_id, k_att_id) * rows(k_att_id) +
-                                f.block<3, 3>(k_att_id, k_bg_id) * rows(k_bg_id);
-  out.middleRows<3>(k_bg_id) = f(k_bg_id, k_bg_id) * rows(k_bg_id);
-  out.middleRows<3>(k_ba_id) = f(k_ba_id, k_ba_id) * rows(k_ba_id);
+template <int N>
+InsCovarianceN<N> sparse_f_times(const InsCovarianceN<N>& f, const InsCovarianceN<N>& x) {
+  InsCovarianceN<N> out;
+  const auto rows = [&](int i) { return x.template middleRows<3>(i); };
+  out.template middleRows<3>(k_pos_id) = f.template block<3, 3>(k_pos_id, k_pos_id) * rows(k_pos_id) + rows(k_vel_id);
+  out.template middleRows<3>(k_vel_id) = f.template block<3, 3>(k_vel_id, k_pos_id) * rows(k_pos_id) +
+                                f.template block<3, 3>(k_vel_id, k_vel_id) * rows(k_vel_id) +
+                                f.template block<3, 3>(k_vel_id, k_att_id) * rows(k_att_id) +
+                                f.template block<3, 3>(k_vel_id, k_ba_id) * rows(k_ba_id);
+  out.template middleRows<3>(k_att_id) = f.template block<3, 3>(k_att_id, k_pos_id) * rows(k_pos_id) +
+                                f.template block<3, 3>(k_att_id, k_vel_id) * rows(k_vel_id) +
+                                f.template block<3, 3>(k_att_id, k_att_id) * rows(k_att_id) +
+                                f.template block<3, 3>(k_att_id, k_bg_id) * rows(k_bg_id);
+  out.template middleRows<3>(k_bg_id) = f(k_bg_id, k_bg_id) * rows(k_bg_id);
+  out.template middleRows<3>(k_ba_id) = f(k_ba_id, k_ba_id) * rows(k_ba_id);
+  if constexpr (N > k_ins_states) {
+    out.template middleRows<3>(k_vel_id) += f.template block<3, 3>(k_vel_id, k_sa_id) * rows(k_sa_id);
+    out.template middleRows<3>(k_att_id) += f.template block<3, 3>(k_att_id, k_sg_id) * rows(k_sg_id);
+    out.template middleRows<3>(k_sg_id) = f(k_sg_id, k_sg_id) * rows(k_sg_id);
+    out.template middleRows<3>(k_sa_id) = f(k_sa_id, k_sa_id) * rows(k_sa_id);
+  }
   return out;
 }
 
 }  // namespace
 
-InsFilter::InsFilter(const InsFilterOptions& options, const NavState& initial, const ImuErrors& initial_errors,
-                     const InsCovariance& p0)
+template <int N>
+InsFilterN<N>::InsFilterN(const InsFilterOptions& options, const NavState& initial, const ImuErrors& initial_errors,
+                          const Covariance& p0)
     : options_(options), nav_(initial), errors_(initial_errors), p_(p0) {
   last_corrected_.t_s = initial.t_s;
 }
 
-InsCovariance InsFilter::error_dynamics() const {
+template <int N>
+typename InsFilterN<N>::Covariance InsFilterN<N>::error_dynamics() const {
   const double lat = nav_.lat_rad, h = nav_.h_m;
   const Eigen::Vector3d& v = nav_.v_ned_m_s;
   const Radii r = radii_of_curvature(lat);
@@ -77,29 +88,38 @@ InsCovariance InsFilter::error_dynamics() const {
   en_r(2, 0) = -v.y() / (rmh * rnh * cl * cl);
   en_r(2, 2) = -v.y() * tl / (rnh * rnh);
 
-  InsCovariance f = InsCovariance::Zero();
+  Covariance f = Covariance::Zero();
   const Eigen::Matrix3d v_x = skew(v);
-  f.block<3, 3>(k_pos_id, k_pos_id) = -skew(w_en) - v_x * m_v;
-  f.block<3, 3>(k_pos_id, k_vel_id) = Eigen::Matrix3d::Identity();
+  f.template block<3, 3>(k_pos_id, k_pos_id) = -skew(w_en) - v_x * m_v;
+  f.template block<3, 3>(k_pos_id, k_vel_id) = Eigen::Matrix3d::Identity();
 
-  f.block<3, 3>(k_vel_id, k_pos_id) = v_x * (2.0 * ie_r + en_r);
+  f.template block<3, 3>(k_vel_id, k_pos_id) = v_x * (2.0 * ie_r + en_r);
   f(k_vel_id + 2, k_pos_id + 2) += 2.0 * normal_gravity_m_s2(lat, h) / (std::sqrt(r.meridian_m * r.normal_m) + h);
-  f.block<3, 3>(k_vel_id, k_vel_id) = -skew(2.0 * w_ie + w_en) + v_x * m_v;
-  f.block<3, 3>(k_vel_id, k_att_id) = skew(f_n);
-  f.block<3, 3>(k_vel_id, k_ba_id) = c_bn;
+  f.template block<3, 3>(k_vel_id, k_vel_id) = -skew(2.0 * w_ie + w_en) + v_x * m_v;
+  f.template block<3, 3>(k_vel_id, k_att_id) = skew(f_n);
+  f.template block<3, 3>(k_vel_id, k_ba_id) = c_bn;
 
-  f.block<3, 3>(k_att_id, k_pos_id) = ie_r + en_r;
-  f.block<3, 3>(k_att_id, k_vel_id) = m_v;
-  f.block<3, 3>(k_att_id, k_att_id) = -skew(w_ie + w_en);
-  f.block<3, 3>(k_att_id, k_bg_id) = -c_bn;
+  f.template block<3, 3>(k_att_id, k_pos_id) = ie_r + en_r;
+  f.template block<3, 3>(k_att_id, k_vel_id) = m_v;
+  f.template block<3, 3>(k_att_id, k_att_id) = -skew(w_ie + w_en);
+  f.template block<3, 3>(k_att_id, k_bg_id) = -c_bn;
 
   const InsNoise& n = options_.noise;
-  f.block<3, 3>(k_bg_id, k_bg_id) = -Eigen::Matrix3d::Identity() / n.gyro_bias_tau_s;
-  f.block<3, 3>(k_ba_id, k_ba_id) = -Eigen::Matrix3d::Identity() / n.accel_bias_tau_s;
+  f.template block<3, 3>(k_bg_id, k_bg_id) = -Eigen::Matrix3d::Identity() / n.gyro_bias_tau_s;
+  f.template block<3, 3>(k_ba_id, k_ba_id) = -Eigen::Matrix3d::Identity() / n.accel_bias_tau_s;
+  if constexpr (N > k_ins_states) {
+    const Eigen::Vector3d f_b = dt > 0 ? Eigen::Vector3d(last_corrected_.dvel_m_s / dt) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d w_b = dt > 0 ? Eigen::Vector3d(last_corrected_.dtheta_rad / dt) : Eigen::Vector3d::Zero();
+    f.template block<3, 3>(k_vel_id, k_sa_id) = c_bn * f_b.asDiagonal();
+    f.template block<3, 3>(k_att_id, k_sg_id) = -c_bn * w_b.asDiagonal();
+    f.template block<3, 3>(k_sg_id, k_sg_id) = -Eigen::Matrix3d::Identity() / n.scale_tau_s;
+    f.template block<3, 3>(k_sa_id, k_sa_id) = -Eigen::Matrix3d::Identity() / n.scale_tau_s;
+  }
   return f;
 }
 
-Result<void> InsFilter::propagate(const ImuIncrement& raw) {
+template <int N>
+Result<void> InsFilterN<N>::propagate(const ImuIncrement& raw) {
   if (!(raw.dt_s > 0.0) || !std::isfinite(raw.dt_s))
     return fail(Errc::invalid_argument,
                 fmt::format("IMU t={:.4f} s: time step {} s is not positive", raw.t_s, raw.dt_s));
@@ -109,6 +129,10 @@ Result<void> InsFilter::propagate(const ImuIncrement& raw) {
   ImuIncrement inc = raw;
   inc.dtheta_rad -= errors_.gyro_bias_rad_s * raw.dt_s;
   inc.dvel_m_s -= errors_.accel_bias_m_s2 * raw.dt_s;
+  if constexpr (N > k_ins_states) {
+    inc.dtheta_rad = inc.dtheta_rad.cwiseQuotient(Eigen::Vector3d::Ones() + errors_.gyro_scale);
+    inc.dvel_m_s = inc.dvel_m_s.cwiseQuotient(Eigen::Vector3d::Ones() + errors_.accel_scale);
+  }
   // A long gap makes the previous increment a poor neighbour for the two-sample terms.
   const ImuIncrement prev = last_corrected_.dt_s > 0 && raw.dt_s < 2.0 * last_corrected_.dt_s &&
                                     last_corrected_.dt_s < 2.0 * raw.dt_s
@@ -121,18 +145,22 @@ Result<void> InsFilter::propagate(const ImuIncrement& raw) {
   // Covariance with the error dynamics at the start of the interval, Phi = I + F dt and
   // Qd = Qc dt. Qc is diagonal because the noise is isotropic: C Q C^T = Q.
   last_corrected_ = inc;
-  const InsCovariance f = error_dynamics();
+  const Covariance f = error_dynamics();
   const InsNoise& n = options_.noise;
-  InsVector q;
-  q.segment<3>(k_pos_id).setZero();
-  q.segment<3>(k_vel_id).setConstant(n.vrw_m_s_per_sqrt_s * n.vrw_m_s_per_sqrt_s);
-  q.segment<3>(k_att_id).setConstant(n.arw_rad_per_sqrt_s * n.arw_rad_per_sqrt_s);
-  q.segment<3>(k_bg_id).setConstant(2.0 * n.gyro_bias_sigma_rad_s * n.gyro_bias_sigma_rad_s / n.gyro_bias_tau_s);
-  q.segment<3>(k_ba_id).setConstant(2.0 * n.accel_bias_sigma_m_s2 * n.accel_bias_sigma_m_s2 / n.accel_bias_tau_s);
+  Vector q;
+  q.template segment<3>(k_pos_id).setZero();
+  q.template segment<3>(k_vel_id).setConstant(n.vrw_m_s_per_sqrt_s * n.vrw_m_s_per_sqrt_s);
+  q.template segment<3>(k_att_id).setConstant(n.arw_rad_per_sqrt_s * n.arw_rad_per_sqrt_s);
+  q.template segment<3>(k_bg_id).setConstant(2.0 * n.gyro_bias_sigma_rad_s * n.gyro_bias_sigma_rad_s / n.gyro_bias_tau_s);
+  q.template segment<3>(k_ba_id).setConstant(2.0 * n.accel_bias_sigma_m_s2 * n.accel_bias_sigma_m_s2 / n.accel_bias_tau_s);
+  if constexpr (N > k_ins_states) {
+    q.template segment<3>(k_sg_id).setConstant(2.0 * n.gyro_scale_sigma * n.gyro_scale_sigma / n.scale_tau_s);
+    q.template segment<3>(k_sa_id).setConstant(2.0 * n.accel_scale_sigma * n.accel_scale_sigma / n.scale_tau_s);
+  }
   // P' = Phi P Phi^T as A = P + dt F P, P' = A + dt (F A^T)^T, with F applied block by block:
   // exact, and about half the work of two dense 15x15 products.
-  const InsCovariance a = p_ + raw.dt_s * sparse_f_times(f, p_);
-  InsCovariance p = a + raw.dt_s * sparse_f_times(f, a.transpose()).transpose();
+  const Covariance a = p_ + raw.dt_s * sparse_f_times<N>(f, p_);
+  Covariance p = a + raw.dt_s * sparse_f_times<N>(f, a.transpose()).transpose();
   p.diagonal() += q * raw.dt_s;
   p = 0.5 * (p + p.transpose()).eval();
   if (!p.allFinite())
@@ -142,72 +170,80 @@ Result<void> InsFilter::propagate(const ImuIncrement& raw) {
   return {};
 }
 
-Eigen::Vector3d InsFilter::corrected_rate_rad_s() const {
+template <int N>
+Eigen::Vector3d InsFilterN<N>::corrected_rate_rad_s() const {
   return last_corrected_.dt_s > 0 ? Eigen::Vector3d(last_corrected_.dtheta_rad / last_corrected_.dt_s)
                                   : Eigen::Vector3d::Zero();
 }
 
-Eigen::Vector3d InsFilter::corrected_force_m_s2() const {
+template <int N>
+Eigen::Vector3d InsFilterN<N>::corrected_force_m_s2() const {
   return last_corrected_.dt_s > 0 ? Eigen::Vector3d(last_corrected_.dvel_m_s / last_corrected_.dt_s)
                                   : Eigen::Vector3d::Zero();
 }
 
-Geodetic InsFilter::antenna_position() const {
+template <int N>
+Geodetic InsFilterN<N>::antenna_position() const {
   const Eigen::Vector3d lever_n = nav_.q_bn * options_.antenna_lever_b_m;
   return geodetic_offset(Geodetic{nav_.lat_rad, nav_.lon_rad, nav_.h_m}, lever_n);
 }
 
-Eigen::Vector3d InsFilter::antenna_velocity_ned_m_s() const {
+template <int N>
+Eigen::Vector3d InsFilterN<N>::antenna_velocity_ned_m_s() const {
   const Eigen::Matrix3d c_bn = nav_.q_bn.toRotationMatrix();
   const Eigen::Vector3d w_in = earth_rate_ned(nav_.lat_rad) + transport_rate_ned(nav_.lat_rad, nav_.h_m, nav_.v_ned_m_s);
   const Eigen::Vector3d& l = options_.antenna_lever_b_m;
   return nav_.v_ned_m_s + c_bn * corrected_rate_rad_s().cross(l) - w_in.cross(c_bn * l);
 }
 
-Result<UpdateReport> InsFilter::update_position(const GnssPositionFix& fix) {
+template <int N>
+Result<UpdateReport> InsFilterN<N>::update_position(const GnssPositionFix& fix) {
   const Geodetic ant = antenna_position();
   const Eigen::Vector3d dz = geodetic_difference_ned_m(ant.lat_rad, ant.lon_rad, ant.h_m, fix.antenna.lat_rad,
                                                        fix.antenna.lon_rad, fix.antenna.h_m);
-  Eigen::Matrix<double, 3, k_ins_states> h = Eigen::Matrix<double, 3, k_ins_states>::Zero();
-  h.block<3, 3>(0, k_pos_id) = Eigen::Matrix3d::Identity();
-  h.block<3, 3>(0, k_att_id) = skew(nav_.q_bn * options_.antenna_lever_b_m);
+  Eigen::Matrix<double, 3, N> h = Eigen::Matrix<double, 3, N>::Zero();
+  h.template block<3, 3>(0, k_pos_id) = Eigen::Matrix3d::Identity();
+  h.template block<3, 3>(0, k_att_id) = skew(nav_.q_bn * options_.antenna_lever_b_m);
   const Eigen::Matrix3d r = fix.sigma_ned_m.cwiseAbs2().asDiagonal();
-  return update<3>(dz, h, r);
+  return this->template update<3>(dz, h, r);
 }
 
-Result<UpdateReport> InsFilter::update_velocity(const GnssVelocityFix& fix) {
+template <int N>
+Result<UpdateReport> InsFilterN<N>::update_velocity(const GnssVelocityFix& fix) {
   const Eigen::Vector3d dz = antenna_velocity_ned_m_s() - fix.v_ned_m_s;
   const Eigen::Matrix3d c_bn = nav_.q_bn.toRotationMatrix();
   const Eigen::Vector3d& l = options_.antenna_lever_b_m;
   const Eigen::Vector3d w_in = earth_rate_ned(nav_.lat_rad) + transport_rate_ned(nav_.lat_rad, nav_.h_m, nav_.v_ned_m_s);
-  Eigen::Matrix<double, 3, k_ins_states> h = Eigen::Matrix<double, 3, k_ins_states>::Zero();
-  h.block<3, 3>(0, k_vel_id) = Eigen::Matrix3d::Identity();
-  h.block<3, 3>(0, k_att_id) = skew(c_bn * corrected_rate_rad_s().cross(l)) - skew(w_in) * skew(c_bn * l);
-  h.block<3, 3>(0, k_bg_id) = -c_bn * skew(l);
+  Eigen::Matrix<double, 3, N> h = Eigen::Matrix<double, 3, N>::Zero();
+  h.template block<3, 3>(0, k_vel_id) = Eigen::Matrix3d::Identity();
+  h.template block<3, 3>(0, k_att_id) = skew(c_bn * corrected_rate_rad_s().cross(l)) - skew(w_in) * skew(c_bn * l);
+  h.template block<3, 3>(0, k_bg_id) = -c_bn * skew(l);
+  if constexpr (N > k_ins_states) h.template block<3, 3>(0, k_sg_id) = -c_bn * skew(l) * corrected_rate_rad_s().asDiagonal();
   const Eigen::Matrix3d r = fix.sigma_ned_m_s.cwiseAbs2().asDiagonal();
-  return update<3>(dz, h, r);
+  return this->template update<3>(dz, h, r);
 }
 
-Result<UpdateReport> InsFilter::update_nonholonomic(double sigma_m_s) {
+template <int N>
+Result<UpdateReport> InsFilterN<N>::update_nonholonomic(double sigma_m_s) {
   // v_b_hat = C_hat^T v_hat = v_b + C^T dv - C^T (v x) phi to first order.
   const Eigen::Matrix3d c_nb = nav_.q_bn.conjugate().toRotationMatrix();
   const Eigen::Vector3d v_b = c_nb * nav_.v_ned_m_s;
-  Eigen::Matrix<double, 3, k_ins_states> h3 = Eigen::Matrix<double, 3, k_ins_states>::Zero();
-  h3.block<3, 3>(0, k_vel_id) = c_nb;
-  h3.block<3, 3>(0, k_att_id) = -c_nb * skew(nav_.v_ned_m_s);
+  Eigen::Matrix<double, 3, N> h3 = Eigen::Matrix<double, 3, N>::Zero();
+  h3.template block<3, 3>(0, k_vel_id) = c_nb;
+  h3.template block<3, 3>(0, k_att_id) = -c_nb * skew(nav_.v_ned_m_s);
   const Eigen::Matrix<double, 2, 1> dz(v_b.y(), v_b.z());
-  const Eigen::Matrix<double, 2, k_ins_states> h = h3.bottomRows<2>();
+  const Eigen::Matrix<double, 2, N> h = h3.template bottomRows<2>();
   const Eigen::Matrix2d r = Eigen::Matrix2d::Identity() * sigma_m_s * sigma_m_s;
-  return update<2>(dz, h, r);
+  return this->template update<2>(dz, h, r);
 }
 
+template <int N>
 template <int M>
-Result<UpdateReport> InsFilter::update(const Eigen::Matrix<double, M, 1>& dz,
-                                       const Eigen::Matrix<double, M, k_ins_states>& h,
-                                       const Eigen::Matrix<double, M, M>& r) {
+Result<UpdateReport> InsFilterN<N>::update(const Eigen::Matrix<double, M, 1>& dz, const Eigen::Matrix<double, M, N>& h,
+                                           const Eigen::Matrix<double, M, M>& r) {
   if (!dz.allFinite() || !r.allFinite())
     return fail(Errc::invalid_argument, fmt::format("GNSS update at t={:.4f} s: non-finite measurement", nav_.t_s));
-  const Eigen::Matrix<double, k_ins_states, M> pht = p_ * h.transpose();
+  const Eigen::Matrix<double, N, M> pht = p_ * h.transpose();
   const Eigen::Matrix<double, M, M> s = h * pht + r;
   const Eigen::LDLT<Eigen::Matrix<double, M, M>> ldlt(s);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 0.0).all())
@@ -219,12 +255,12 @@ Result<UpdateReport> InsFilter::update(const Eigen::Matrix<double, M, 1>& dz,
     rep.rejected = true;
     return rep;
   }
-  const Eigen::Matrix<double, k_ins_states, M> k = ldlt.solve(pht.transpose()).transpose();
-  const InsVector dx = k * dz;
+  const Eigen::Matrix<double, N, M> k = ldlt.solve(pht.transpose()).transpose();
+  const Vector dx = k * dz;
   // Joseph form keeps P symmetric positive semi-definite with a gain that is not optimal
   // to the last bit (rounding, gated or reset updates).
-  const InsCovariance i_kh = InsCovariance::Identity() - k * h;
-  InsCovariance p = i_kh * p_ * i_kh.transpose() + k * r * k.transpose();
+  const Covariance i_kh = Covariance::Identity() - k * h;
+  Covariance p = i_kh * p_ * i_kh.transpose() + k * r * k.transpose();
   p = 0.5 * (p + p.transpose()).eval();
   if (!dx.allFinite() || !p.allFinite())
     return fail(Errc::numerical, fmt::format("GNSS update at t={:.4f} s: non-finite correction", nav_.t_s));
@@ -233,16 +269,24 @@ Result<UpdateReport> InsFilter::update(const Eigen::Matrix<double, M, 1>& dz,
   return rep;
 }
 
-void InsFilter::feedback(const InsVector& dx) {
-  const Geodetic corrected = geodetic_offset(Geodetic{nav_.lat_rad, nav_.lon_rad, nav_.h_m}, -dx.segment<3>(k_pos_id));
+template <int N>
+void InsFilterN<N>::feedback(const Vector& dx) {
+  const Geodetic corrected = geodetic_offset(Geodetic{nav_.lat_rad, nav_.lon_rad, nav_.h_m}, -dx.template segment<3>(k_pos_id));
   nav_.lat_rad = corrected.lat_rad;
   nav_.lon_rad = corrected.lon_rad;
   nav_.h_m = corrected.h_m;
-  nav_.v_ned_m_s -= dx.segment<3>(k_vel_id);
+  nav_.v_ned_m_s -= dx.template segment<3>(k_vel_id);
   // C = (I + phi x) C_hat, applied as an exact rotation.
-  nav_.q_bn = (quat_from_rotvec(dx.segment<3>(k_att_id)) * nav_.q_bn).normalized();
-  errors_.gyro_bias_rad_s += dx.segment<3>(k_bg_id);
-  errors_.accel_bias_m_s2 += dx.segment<3>(k_ba_id);
+  nav_.q_bn = (quat_from_rotvec(dx.template segment<3>(k_att_id)) * nav_.q_bn).normalized();
+  errors_.gyro_bias_rad_s += dx.template segment<3>(k_bg_id);
+  errors_.accel_bias_m_s2 += dx.template segment<3>(k_ba_id);
+  if constexpr (N > k_ins_states) {
+    errors_.gyro_scale += dx.template segment<3>(k_sg_id);
+    errors_.accel_scale += dx.template segment<3>(k_sa_id);
+  }
 }
+
+template class InsFilterN<k_ins_states>;
+template class InsFilterN<k_ins_states_scale>;
 
 }  // namespace ramanbench::calibration::ins

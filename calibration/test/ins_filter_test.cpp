@@ -4,6 +4,7 @@
 // position, velocity and attitude must sit inside the chi-square band; biases must converge.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -71,8 +72,14 @@ struct McResult {
   double mean_nees = 0;
   int epochs = 0;
   double bias_z_err_sigmas = 0;
+  // 21 states: per run and axis, |s_hat - s| / sigma for gyro (0-2) and accelerometer (3-5)
+  // scale factors, and the final sigma over the prior sigma.
+  std::vector<std::array<double, 6>> scale_err_sigmas;
+  std::array<double, 6> scale_sigma_ratio{};
 };
 
+// N = 21 injects scale errors drawn from the filter's prior: raw = (1 + s) true + b + noise.
+template <int N>
 McResult monte_carlo(int runs, unsigned seed) {
   const double dt = 0.02;  // 50 Hz keeps the Monte Carlo short under the sanitizers
   const Sim sim = simulate(dt);
@@ -85,13 +92,20 @@ McResult monte_carlo(int runs, unsigned seed) {
   auto randn3 = [&] { return Eigen::Vector3d(n01(rng), n01(rng), n01(rng)); };
   const double sp = 0.5, sv = 0.05, sa = 0.5 * k_deg;
   const double sbg = opt.noise.gyro_bias_sigma_rad_s, sba = opt.noise.accel_bias_sigma_m_s2;
-  InsCovariance p0 = InsCovariance::Zero();
-  p0.diagonal() << sp * sp, sp * sp, sp * sp, sv * sv, sv * sv, sv * sv, sa * sa, sa * sa, 4 * sa * sa, sbg * sbg,
-      sbg * sbg, sbg * sbg, sba * sba, sba * sba, sba * sba;
+  const double ss = 5e-3;  // scale-factor prior and Gauss-Markov sigma
+  opt.noise.gyro_scale_sigma = opt.noise.accel_scale_sigma = ss;
+  opt.noise.scale_tau_s = 1000.0;
+  using Cov = typename InsFilterN<N>::Covariance;
+  Cov p0 = Cov::Zero();
+  p0.diagonal().template head<15>() << sp * sp, sp * sp, sp * sp, sv * sv, sv * sv, sv * sv, sa * sa, sa * sa,
+      4 * sa * sa, sbg * sbg, sbg * sbg, sbg * sbg, sba * sba, sba * sba, sba * sba;
+  if constexpr (N > k_ins_states) p0.diagonal().template tail<6>().setConstant(ss * ss);
   McResult out;
   double sum = 0;
   for (int r = 0; r < runs; ++r) {
     const Eigen::Vector3d bg = sbg * randn3(), ba = sba * randn3();
+    const Eigen::Vector3d sg = N > k_ins_states ? Eigen::Vector3d(ss * randn3()) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d sacc = N > k_ins_states ? Eigen::Vector3d(ss * randn3()) : Eigen::Vector3d::Zero();
     NavState init = sim.truth.front();
     const Eigen::Vector3d dr = sp * randn3();
     const Geodetic g = geodetic_offset(Geodetic{init.lat_rad, init.lon_rad, init.h_m}, dr);
@@ -102,19 +116,19 @@ McResult monte_carlo(int runs, unsigned seed) {
     Eigen::Vector3d phi = sa * randn3();
     phi.z() *= 2;
     init.q_bn = (quat_from_rotvec(-phi) * init.q_bn).normalized();
-    InsFilter f(opt, init, ImuErrors{}, p0);
+    InsFilterN<N> f(opt, init, ImuErrors{}, p0);
     const double arw = opt.noise.arw_rad_per_sqrt_s, vrw = opt.noise.vrw_m_s_per_sqrt_s;
     for (std::size_t k = 0; k < sim.perfect.size(); ++k) {
       ImuIncrement m = sim.perfect[k];
-      m.dtheta_rad += bg * dt + arw * std::sqrt(dt) * randn3();
-      m.dvel_m_s += ba * dt + vrw * std::sqrt(dt) * randn3();
+      m.dtheta_rad += sg.cwiseProduct(m.dtheta_rad) + bg * dt + arw * std::sqrt(dt) * randn3();
+      m.dvel_m_s += sacc.cwiseProduct(m.dvel_m_s) + ba * dt + vrw * std::sqrt(dt) * randn3();
       EXPECT_TRUE(f.propagate(m));
       if ((k + 1) % 50 != 0) continue;  // 1 Hz GNSS
       const NavState& tru = sim.truth[k + 1];
       const double t = tru.t_s;
       if (t > 15) {  // NEES before the update: prediction consistency
         const auto e = nav_error(f.nav(), tru);
-        const Eigen::Matrix<double, 9, 9> p = f.covariance().topLeftCorner<9, 9>();
+        const Eigen::Matrix<double, 9, 9> p = f.covariance().template topLeftCorner<9, 9>();
         sum += e.dot(p.ldlt().solve(e));
         ++out.epochs;
       }
@@ -128,13 +142,25 @@ McResult monte_carlo(int runs, unsigned seed) {
     }
     out.bias_z_err_sigmas += std::abs(f.imu_errors().gyro_bias_rad_s.z() - bg.z()) /
                              std::sqrt(f.covariance()(k_bg_id + 2, k_bg_id + 2)) / runs;
+    if constexpr (N > k_ins_states) {
+      std::array<double, 6> e{};
+      for (int i = 0; i < 3; ++i) {
+        const double sd_g = std::sqrt(f.covariance()(k_sg_id + i, k_sg_id + i));
+        const double sd_a = std::sqrt(f.covariance()(k_sa_id + i, k_sa_id + i));
+        e[static_cast<std::size_t>(i)] = std::abs(f.imu_errors().gyro_scale[i] - sg[i]) / sd_g;
+        e[static_cast<std::size_t>(i) + 3] = std::abs(f.imu_errors().accel_scale[i] - sacc[i]) / sd_a;
+        out.scale_sigma_ratio[static_cast<std::size_t>(i)] += sd_g / ss / runs;
+        out.scale_sigma_ratio[static_cast<std::size_t>(i) + 3] += sd_a / ss / runs;
+      }
+      out.scale_err_sigmas.push_back(e);
+    }
   }
   out.mean_nees = sum / out.epochs;
   return out;
 }
 
 TEST(InsFilter, MonteCarloNeesInsideChiSquareBounds) {
-  const McResult r = monte_carlo(6, 42);
+  const McResult r = monte_carlo<k_ins_states>(6, 42);
   // 6 runs x 105 epochs of a 9-dof NEES: the mean is 9 for a consistent filter; epochs are
   // correlated in time, so the band is wider than the independent-sample one.
   std::printf("mean NEES %.2f over %d epochs, |gyro z bias error| %.2f sigma\n", r.mean_nees, r.epochs,
@@ -142,6 +168,28 @@ TEST(InsFilter, MonteCarloNeesInsideChiSquareBounds) {
   EXPECT_GT(r.mean_nees, 9 * 0.6);
   EXPECT_LT(r.mean_nees, 9 * 1.5);
   EXPECT_LT(r.bias_z_err_sigmas, 2.0);
+}
+
+TEST(InsFilter, ScaleFactorStatesEstimateInjectedScaleErrors) {
+  const McResult r = monte_carlo<k_ins_states_scale>(6, 43);
+  std::printf("21 states: mean NEES %.2f over %d epochs, |gyro z bias error| %.2f sigma\n", r.mean_nees, r.epochs,
+              r.bias_z_err_sigmas);
+  EXPECT_GT(r.mean_nees, 9 * 0.6);
+  EXPECT_LT(r.mean_nees, 9 * 1.5);
+  EXPECT_LT(r.bias_z_err_sigmas, 2.0);
+  const char* names[] = {"gyro x", "gyro y", "gyro z", "accel x", "accel y", "accel z"};
+  for (std::size_t i = 0; i < 6; ++i) {
+    double worst = 0;
+    for (const auto& e : r.scale_err_sigmas) worst = std::max(worst, e[i]);
+    std::printf("  %s scale: worst error %.2f sigma, final sigma %.3f of the prior\n", names[i], worst,
+                r.scale_sigma_ratio[i]);
+    EXPECT_LT(worst, 3.0) << names[i];
+  }
+  // The weave turns about z and accelerates along x, and gravity loads z: those scale
+  // factors must be learnt, not just left at their prior.
+  EXPECT_LT(r.scale_sigma_ratio[2], 0.5);  // gyro z
+  EXPECT_LT(r.scale_sigma_ratio[3], 0.5);  // accel x
+  EXPECT_LT(r.scale_sigma_ratio[5], 0.5);  // accel z
 }
 
 TEST(InsFilter, RejectsBadIncrementsWithoutChangingState) {

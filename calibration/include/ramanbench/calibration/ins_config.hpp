@@ -24,6 +24,11 @@ struct InsConfig {
   double init_yaw_sigma_deg = 5.0;  // after heading from GNSS course (sideslip, course noise)
   double init_gyro_bias_sigma_rad_s = 5e-4;
   double init_accel_bias_sigma_m_s2 = 5e-2;
+  // Scale factors: `scale_factors = true` runs the 21-state filter (gyro and accelerometer
+  // scale factors as Gauss-Markov states, noise.*_scale_sigma, noise.scale_tau_s).
+  bool scale_factors = false;
+  double init_gyro_scale_sigma = 1e-2;
+  double init_accel_scale_sigma = 1e-2;
 
   // GNSS use.
   double gnss_pos_sigma_floor_m = 0.02;

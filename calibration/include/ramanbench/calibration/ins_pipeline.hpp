@@ -66,6 +66,9 @@ struct InsRun {
   std::vector<WithheldFix> withheld;
   InsRunStats stats;
   double t_first_imu_tag_s = 0;  // outage times count from here
+  int states = 15;               // 21 with scale factors
+  ImuErrors final_errors;        // estimates after the last sample
+  ImuErrors final_errors_sigma;  // their 1-sigma (scale factors 0 for the 15-state filter)
 };
 
 struct InsRunOptions {
