@@ -1,6 +1,7 @@
 // INS/GNSS reference path: the whole 300 s drive 0708 excerpt at 100 Hz (30 000 IMU samples,
 // 1 200 RTK epochs) through alignment, mechanisation, covariance propagation and GNSS
 // updates, producing every trajectory row. File parsing is outside the timed loop.
+// BM_InsDrive300sScaleFactors is the same with the 21-state option (scale_factors = true).
 #include <benchmark/benchmark.h>
 
 #include <optional>
@@ -30,13 +31,12 @@ const std::optional<Drive>& drive() {
   return d;
 }
 
-void BM_InsDrive300s(benchmark::State& state) {
+void run_drive(benchmark::State& state, const ins::InsConfig& cfg) {
   const auto& d = drive();
   if (!d) {
     state.SkipWithError("drive 0708 not found (RAMANBENCH_SHARED_DIR)");
     return;
   }
-  const ins::InsConfig cfg;
   for (auto _ : state) {
     auto run = ins::run_ins(d->imu, d->gnss, cfg, {});
     if (!run) {
@@ -47,6 +47,14 @@ void BM_InsDrive300s(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(d->imu.size()));
 }
+void BM_InsDrive300s(benchmark::State& state) { run_drive(state, ins::InsConfig{}); }
 BENCHMARK(BM_InsDrive300s)->Unit(benchmark::kMillisecond);
+
+void BM_InsDrive300sScaleFactors(benchmark::State& state) {
+  ins::InsConfig cfg;
+  cfg.scale_factors = true;
+  run_drive(state, cfg);
+}
+BENCHMARK(BM_InsDrive300sScaleFactors)->Unit(benchmark::kMillisecond);
 
 }  // namespace
