@@ -33,6 +33,18 @@ TEST(InsConfig, ErrorsNameTheLine) {
   EXPECT_FALSE(parse_ins_config("static_speed_m_s\n", "c.toml"));
 }
 
+TEST(InsConfig, ScaleFactorOption) {
+  EXPECT_FALSE(InsConfig{}.scale_factors);  // 15 states unless asked
+  auto c = parse_ins_config("scale_factors = true\ngyro_scale_sigma = 1e-3\ninit_accel_scale_sigma = 2e-2\n", "c.toml");
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_TRUE(c->scale_factors);
+  EXPECT_DOUBLE_EQ(c->noise.gyro_scale_sigma, 1e-3);
+  EXPECT_DOUBLE_EQ(c->init_accel_scale_sigma, 2e-2);
+  auto bad = parse_ins_config("scale_tau_s = 0\n", "c.toml");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("c.toml"), std::string::npos);
+}
+
 TEST(InsOutage, ParsesStartDuration) {
   auto o = parse_outage("120.5:30");
   ASSERT_TRUE(o);

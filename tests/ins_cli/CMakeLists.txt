@@ -23,6 +23,7 @@ set(_out ${CMAKE_CURRENT_BINARY_DIR}/out)
 file(MAKE_DIRECTORY ${_out})
 file(WRITE ${_out}/imu_bad.txt "# t wx wy wz fx fy fz\n243261.854 0 0 0 0 0 -9.8\n243261.864 0 0 x 0 0 -9.8\n")
 file(WRITE ${_out}/gnss_empty.pos "%  GPST latitude(deg) longitude(deg) height(m) Q ns\n")
+file(WRITE ${_out}/scale.cfg "scale_factors = true\n")
 file(WRITE ${_out}/bad.cfg "# settings\nimu_time_offset_s = -0.125\nlever = [0, 0, 1]\n")
 
 function(ins_cli_test name exit)
@@ -65,6 +66,8 @@ if(EXISTS ${_imu})
   ins_cli_test(drive0708 0 COMMAND ins --imu ${_imu} --gnss ${_gnss} --out ${_out}/traj.csv --outage 100:10
                --plots ${_out}/plots
                STDOUT "30000 rows.*outage 100.0:10.0 s: at its end horizontal [0-9.]+ m.*plots ->")
+  ins_cli_test(scale_factors 0 COMMAND ins --imu ${_imu} --gnss ${_gnss} --out ${_out}/traj_scale.csv
+               --config ${_out}/scale.cfg STDOUT "30000 rows.*21 states: gyro scale \\[.*accelerometer scale")
   # The header that simulate-ai reads.
   add_test(NAME ins_cli.drive0708_header
            COMMAND ${CMAKE_COMMAND} -DFILE=${_out}/traj.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/check_header.cmake)
@@ -78,6 +81,9 @@ if(EXISTS ${_raw}/imu_1934.csv.gz)
   ins_cli_test(raw_full 0 COMMAND ins --imu ${_raw}/imu_1934.csv.gz --gnss ${_raw}/gnss_1934_sf.pos.gz
                --out ${_out}/traj_raw.csv --outage 400:10
                STDOUT "raw log, 54860 samples, GPS week 2374, tick stretch \\+25[0-9]\\.[0-9] ppm.*54860 rows.*outage 400.0:10.0 s: at its end horizontal")
+  # A gzip without its time-tag file beside it.
+  ins_cli_test(raw_no_tag 1 COMMAND ins --imu ${_raw}/gnss_1934_sf.pos.gz --gnss ${_raw}/gnss_1934_sf.pos.gz
+               --out ${_out}/x.csv MAX_LINES 1 STDERR "gnss_1934_sf.pos.gz: time-tag file .*gnss_1934_sf.pos.tag.gz not found")
 endif()
 
 # The orientation evaluation (calibration.md 5.9) on the shipped data, end to end:
