@@ -73,17 +73,15 @@ int run_ins_command(const InsArgs& a) {
   }
   // A gzip file (by its magic bytes) is a raw log: the IMU csv with its .tag.gz beside it, or a
   // gzipped .pos; anything else is the converted text.
-  Result<std::vector<ins::ImuRecord>> imu = fail(Errc::invalid_argument, "");
-  if (ins::is_gzip_file(a.imu)) {
+  auto imu = [&]() -> Result<std::vector<ins::ImuRecord>> {
+    if (!ins::is_gzip_file(a.imu)) return ins::read_imu_text(a.imu);
     auto raw = ins::read_raw_imu(a.imu);
-    if (!raw) return report_error("ins", raw.error().message);
+    if (!raw) return tl::unexpected(raw.error());
     fmt::print("{}: raw log, {} samples, GPS week {}, tick stretch {:+.1f} ppm (from {})\n", a.imu,
                raw->records.size(), raw->gps_week, (raw->stretch - 1.0) * 1e6,
                ins::time_tag_path_for(a.imu).string());
-    imu = std::move(raw->records);
-  } else {
-    imu = ins::read_imu_text(a.imu);
-  }
+    return std::move(raw->records);
+  }();
   if (!imu) return report_error("ins", imu.error().message);
   auto gnss = ins::is_gzip_file(a.gnss) ? ins::read_rtklib_pos_gz(a.gnss) : ins::read_rtklib_pos(a.gnss);
   if (!gnss) return report_error("ins", gnss.error().message);
