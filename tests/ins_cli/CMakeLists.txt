@@ -23,10 +23,11 @@ set(_out ${CMAKE_CURRENT_BINARY_DIR}/out)
 file(MAKE_DIRECTORY ${_out})
 file(WRITE ${_out}/imu_bad.txt "# t wx wy wz fx fy fz\n243261.854 0 0 0 0 0 -9.8\n243261.864 0 0 x 0 0 -9.8\n")
 file(WRITE ${_out}/gnss_empty.pos "%  GPST latitude(deg) longitude(deg) height(m) Q ns\n")
+file(WRITE ${_out}/scale.cfg "scale_factors = true\n")
 file(WRITE ${_out}/bad.cfg "# settings\nimu_time_offset_s = -0.125\nlever = [0, 0, 1]\n")
 
 function(ins_cli_test name exit)
-  cmake_parse_arguments(ARG "" "STDOUT;STDERR;MAX_LINES" "COMMAND" ${ARGN})
+  cmake_parse_arguments(ARG "" "STDOUT;STDERR;MAX_LINES;SETUP;REQUIRES" "COMMAND" ${ARGN})
   set(_args -DEXIT=${exit})
   if(DEFINED ARG_STDOUT)
     list(APPEND _args "-DSTDOUT_MATCH=${ARG_STDOUT}")
@@ -41,6 +42,12 @@ function(ins_cli_test name exit)
   add_test(NAME ins_cli.${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${_cmd}" ${_args}
            -P ${CMAKE_SOURCE_DIR}/tests/cli/expect_exit.cmake)
   set_tests_properties(ins_cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
+  if(DEFINED ARG_SETUP)
+    set_tests_properties(ins_cli.${name} PROPERTIES FIXTURES_SETUP ${ARG_SETUP})
+  endif()
+  if(DEFINED ARG_REQUIRES)
+    set_tests_properties(ins_cli.${name} PROPERTIES FIXTURES_REQUIRED ${ARG_REQUIRES})
+  endif()
 endfunction()
 
 ins_cli_test(help 0 COMMAND ins --help STDOUT "--outage")
@@ -59,8 +66,89 @@ if(EXISTS ${_imu})
   ins_cli_test(drive0708 0 COMMAND ins --imu ${_imu} --gnss ${_gnss} --out ${_out}/traj.csv --outage 100:10
                --plots ${_out}/plots
                STDOUT "30000 rows.*outage 100.0:10.0 s: at its end horizontal [0-9.]+ m.*plots ->")
+  ins_cli_test(scale_factors 0 COMMAND ins --imu ${_imu} --gnss ${_gnss} --out ${_out}/traj_scale.csv
+               --config ${_out}/scale.cfg STDOUT "30000 rows.*21 states: gyro scale \\[.*accelerometer scale")
   # The header that simulate-ai reads.
   add_test(NAME ins_cli.drive0708_header
            COMMAND ${CMAKE_COMMAND} -DFILE=${_out}/traj.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/check_header.cmake)
   set_tests_properties(ins_cli.drive0708_header PROPERTIES DEPENDS ins_cli.drive0708 LABELS cli)
+endif()
+
+# The raw logs: the full 549 s drive from the gzipped IMU csv (with its time tags) and .pos;
+# corrupt and truncated gzip are covered by calibration/test/ins_raw_reader_test.cpp.
+set(_raw ${_drive}/raw)
+if(EXISTS ${_raw}/imu_1934.csv.gz)
+  ins_cli_test(raw_full 0 COMMAND ins --imu ${_raw}/imu_1934.csv.gz --gnss ${_raw}/gnss_1934_sf.pos.gz
+               --out ${_out}/traj_raw.csv --outage 400:10
+               STDOUT "raw log, 54860 samples, GPS week 2374, tick stretch \\+25[0-9]\\.[0-9] ppm.*54860 rows.*outage 400.0:10.0 s: at its end horizontal")
+  # A gzip without its time-tag file beside it.
+  ins_cli_test(raw_no_tag 1 COMMAND ins --imu ${_raw}/gnss_1934_sf.pos.gz --gnss ${_raw}/gnss_1934_sf.pos.gz
+               --out ${_out}/x.csv MAX_LINES 1 STDERR "gnss_1934_sf.pos.gz: time-tag file .*gnss_1934_sf.pos.tag.gz not found")
+endif()
+
+# The orientation evaluation (calibration.md 5.9) on the shipped data, end to end:
+# ins -> simulate-ai -> calibrate -> orientation, for both shipped scenarios.
+set(_assets ${CMAKE_SOURCE_DIR}/assets)
+if(EXISTS ${_imu})
+  ins_cli_test(orient_traj 0 SETUP orient_traj COMMAND ins --imu ${_imu} --gnss ${_gnss} --out ${_out}/orient_traj.csv
+               STDOUT "30000 rows")
+  foreach(_s butterfly_drive0708 mach_zehnder_drive0708)
+    set(_toml ${_assets}/scenarios/${_s}.toml)
+    ins_cli_test(orient_sim_${_s} 0 REQUIRES orient_traj SETUP orient_sim_${_s}
+                 COMMAND simulate-ai --trajectory ${_out}/orient_traj.csv --scenario ${_toml} --out ${_out}/${_s}_shots.csv
+                 STDOUT "shots")
+    ins_cli_test(orient_cal_${_s} 0 REQUIRES orient_sim_${_s} SETUP orient_cal_${_s}
+                 COMMAND calibrate --measurements ${_out}/${_s}_shots.csv --scenario ${_toml} --out ${_out}/${_s}.json
+                 STDOUT "converged")
+    string(REPLACE ";" "|" _cmd "${_exe};orientation;--trajectory;${_out}/orient_traj.csv;--scenario;${_toml};--result;${_out}/${_s}.json;--plots;${_out}/orient_${_s};--out;${_out}/orient_${_s}.csv")
+    add_test(NAME ins_cli.orientation_${_s}
+             COMMAND ${CMAKE_COMMAND} "-DCMD=${_cmd}" -DRESULT=${_out}/${_s}.json -DSERIES=${_out}/orient_${_s}.csv
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_orientation.cmake)
+    set_tests_properties(ins_cli.orientation_${_s} PROPERTIES LABELS cli TIMEOUT 300 FIXTURES_REQUIRED orient_cal_${_s})
+  endforeach()
+  set(_bfly ${_assets}/scenarios/butterfly_drive0708.toml)
+  # Bad input: keys missing from R.json, not JSON, a result of another sensor.
+  file(WRITE ${_out}/r_missing.json "{\"geometry\": \"butterfly\", \"eps_k\": {\"value\": 1e-6, \"sigma\": 1e-6}}\n")
+  file(WRITE ${_out}/r_broken.json "{\"geometry\": \"butterfly\", \n")
+  ins_cli_test(orientation_missing_key 1 REQUIRES orient_traj
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly} --result ${_out}/r_missing.json
+               MAX_LINES 1 STDERR "r_missing.json: missing key 'bias_rad_s'")
+  ins_cli_test(orientation_not_json 1 REQUIRES orient_traj
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly} --result ${_out}/r_broken.json
+               MAX_LINES 1 STDERR "r_broken.json: not JSON")
+  ins_cli_test(orientation_other_sensor 1 REQUIRES orient_cal_mach_zehnder_drive0708
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly}
+                       --result ${_out}/mach_zehnder_drive0708.json
+               MAX_LINES 1 STDERR "mach_zehnder_drive0708.json: geometry 'mach-zehnder' but .*butterfly_drive0708.toml has 'butterfly'")
+  # Same geometry, other priors: a result of another sensor of the same kind.
+  file(WRITE ${_out}/r_other_prior.json "{\"geometry\": \"butterfly\", \"eps_k\": {\"value\": 1e-6, \"sigma\": 1e-7}, "
+             "\"bias_rad_s\": {\"value\": 1e-6, \"sigma\": 1e-7}, \"parameters\": {\"k_eff_per_m\": {\"prior\": "
+             "{\"value\": 16105000.0}}, \"bias_rad_s\": {\"prior\": {\"value\": 0.0}}}}\n")
+  ins_cli_test(orientation_other_prior 1 REQUIRES orient_traj
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly} --result ${_out}/r_other_prior.json
+               MAX_LINES 1 STDERR "r_other_prior.json: prior k_eff_per_m 16105000 but .*butterfly_drive0708.toml \\[nominal\\] has 16105607.7")
+  ins_cli_test(orientation_help 0 COMMAND orientation --help STDOUT "--result")
+endif()
+
+# The same chain on KF-GINS dataset 2's truth attitude (no IMU file ships; the trajectory is
+# what a perfect IMU would give along the truth): ins --truth -> simulate-ai -> calibrate ->
+# orientation against truth.nav itself, which adds the truth-attitude comparison.
+set(_nav ${RAMANBENCH_SHARED_DIR}/data/ins/kfgins_matlab_dataset2/truth.nav)
+if(EXISTS ${_nav})
+  set(_bfly ${_assets}/scenarios/butterfly_drive0708.toml)
+  ins_cli_test(d2_traj 0 SETUP d2_traj COMMAND ins --truth ${_nav} --out ${_out}/d2_traj.csv
+               STDOUT "3882 truth records -> 35288 rows every 0.01 s")
+  ins_cli_test(d2_sim 0 REQUIRES d2_traj SETUP d2_sim
+               COMMAND simulate-ai --trajectory ${_out}/d2_traj.csv --scenario ${_bfly} --out ${_out}/d2_shots.csv
+               STDOUT "shots")
+  ins_cli_test(d2_cal 0 REQUIRES d2_sim SETUP d2_cal
+               COMMAND calibrate --measurements ${_out}/d2_shots.csv --scenario ${_bfly} --out ${_out}/d2.json
+               STDOUT "converged")
+  string(REPLACE ";" "|" _cmd "${_exe};orientation;--trajectory;${_nav};--scenario;${_bfly};--result;${_out}/d2.json;--plots;${_out}/orient_d2;--out;${_out}/orient_d2.csv")
+  add_test(NAME ins_cli.orientation_d2
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${_cmd}" -DRESULT=${_out}/d2.json -DSERIES=${_out}/orient_d2.csv
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_orientation.cmake)
+  set_tests_properties(ins_cli.orientation_d2 PROPERTIES LABELS cli TIMEOUT 300 FIXTURES_REQUIRED d2_cal)
+  ins_cli_test(truth_excludes_imu 2 COMMAND ins --truth ${_nav} --imu ${_imu} --out ${_out}/x.csv
+               MAX_LINES 1 STDERR "--imu excludes --truth")
 endif()
