@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "ramanbench/instruments/discovery.hpp"
+#include "ramanbench/instruments/power_meter_hid.hpp"
 
 namespace ramanbench::cli {
 namespace {
@@ -32,6 +33,7 @@ int run_devices(const DevicesArgs& a) {
   fmt::print("\n");
   print_section("USB spectrometers", instruments::discover_usb_spectrometers());
   print_section("HID devices", instruments::discover_hid_devices());
+  print_section("HID power meters", instruments::discover_power_meters());
   print_section("serial ports", instruments::discover_serial_ports());
   std::vector<instruments::DiscoveredDevice> configured;
   auto dirs = a.config_dirs;
@@ -46,6 +48,7 @@ int run_devices(const DevicesArgs& a) {
   print_section("configured instruments", configured);
   fmt::print("simulated spectrometers: sim:usb2000plus, sim:usb4000, sim:wasatch-785 (?sample=polystyrene|cyclohexane|"
              "silicon|rb-film&laser=NM:MW|off)\n");
+  fmt::print("simulated power meter: sim:power-meter (?coupling=F&offset_mw=X&noise_mw=S&laser=NM:MW|off)\n");
   return 0;
 }
 

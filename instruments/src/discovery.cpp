@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "ramanbench/instruments/ocean_model.hpp"
+#include "ramanbench/instruments/power_meter_hid.hpp"
 #include "ramanbench/instruments/usb_transport.hpp"
 #include "ramanbench/instruments/wasatch_model.hpp"
 #include "ramanbench/spectra/config_table.hpp"
@@ -131,6 +132,7 @@ std::string udev_rules_text() {
     s += "SUBSYSTEM==\"usb\", ENV{DEVTYPE}==\"usb_device\", ATTR{idVendor}==\"" + hex4(m.vendor_id) +
          "\", ATTR{idProduct}==\"" + hex4(m.product_id) + "\", TAG+=\"uaccess\", GROUP=\"plugdev\", MODE=\"0660\"\n";
   }
+  s += power_meter_udev_rules();
   return s;
 }
 
