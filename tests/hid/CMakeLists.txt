@@ -1,0 +1,33 @@
+# HID power-meter tests (ctest label `hid`): the command line against the simulated sensor
+# (no umockdev needed), and end to end the real hidapi hidraw backend against the simulated
+# sensor behind an emulated /dev/hidrawN (umockdev). The e2e binary exits 77 (skipped) outside
+# the preload; ctest runs it through umockdev-wrapper, so in CI it runs.
+if(TARGET ramanbench)
+  add_test(NAME hid.cli.read
+           COMMAND ramanbench power-meter --uri "sim:power-meter?coupling=0.5&laser=785:40" read --count 3 --poll-hz 20)
+  set_tests_properties(hid.cli.read PROPERTIES LABELS "hid;cli" TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "19\\.99[0-9]* mW \\(13\\.01 dBm\\).*13\\.01 dBm.*13\\.01 dBm")
+  add_test(NAME hid.cli.info COMMAND ramanbench power-meter --uri sim:power-meter info)
+  set_tests_properties(hid.cli.info PROPERTIES LABELS "hid;cli" PASS_REGULAR_EXPRESSION "model: PWR-SEN-6GHS\\+.*profile: optical")
+  add_test(NAME hid.cli.bad_uri COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:ramanbench>
+           "-DARGV=power-meter|--uri|sim:power-meter?coupling=7|read" -DEXIT=1 -DSTDERR_MAX_LINES=1
+           "-DSTDERR_MATCH=coupling '7' is not a number" -P ${CMAKE_SOURCE_DIR}/tests/cli/expect_exit.cmake)
+  set_tests_properties(hid.cli.bad_uri PROPERTIES LABELS "hid;cli")
+endif()
+
+if(NOT UMOCKDEV_FOUND OR NOT UMOCKDEV_WRAPPER OR NOT TARGET ramanbench_instruments)
+  message(STATUS "umockdev not found: the hid end-to-end tests are not built")
+  return()
+endif()
+
+add_executable(ramanbench_hid_e2e_test hid_e2e_test.cpp hid_mock.cpp)
+target_include_directories(ramanbench_hid_e2e_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(ramanbench_hid_e2e_test PRIVATE RAMANBENCH_BINARY="$<TARGET_FILE:ramanbench>")
+target_link_libraries(ramanbench_hid_e2e_test PRIVATE ramanbench::instruments PkgConfig::UMOCKDEV ramanbench_options
+                      GTest::gtest util)
+add_dependencies(ramanbench_hid_e2e_test ramanbench)
+
+# ASan must come first in the process; umockdev's preload would come first, so relax the check.
+set(_hid_env "ASAN_OPTIONS=verify_asan_link_order=0" "UBSAN_OPTIONS=print_stacktrace=1")
+add_test(NAME hid.e2e COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:ramanbench_hid_e2e_test>)
+set_tests_properties(hid.e2e PROPERTIES LABELS hid SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "${_hid_env}")
