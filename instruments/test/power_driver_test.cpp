@@ -204,7 +204,6 @@ TEST(PwrSenDriver, UnplugIsNotFoundAndReconnectReappliesTheMode) {
   EXPECT_EQ(p.error().code, Errc::not_found) << p.error().what();
   EXPECT_EQ(r.meter->reconnect().error().code, Errc::not_found);
   r.sensor->set_unplugged(false);
-  r.sensor->with_faults([](SimPowerFaults&) {});
   ASSERT_TRUE(r.meter->reconnect());
   EXPECT_EQ(r.sensor->mode(), PowerMeterMode::fast);
   EXPECT_TRUE(r.meter->read_power());
