@@ -13,6 +13,8 @@ if(TARGET ramanbench)
            "-DARGV=power-meter|--uri|sim:power-meter?coupling=7|read" -DEXIT=1 -DSTDERR_MAX_LINES=1
            "-DSTDERR_MATCH=coupling '7' is not a number" -P ${CMAKE_SOURCE_DIR}/tests/cli/expect_exit.cmake)
   set_tests_properties(hid.cli.bad_uri PROPERTIES LABELS "hid;cli")
+  add_test(NAME hid.cli.devices COMMAND ramanbench devices)
+  set_tests_properties(hid.cli.devices PROPERTIES LABELS "hid;cli" PASS_REGULAR_EXPRESSION "HID power meters:.*sim:power-meter")
 endif()
 
 if(NOT UMOCKDEV_FOUND OR NOT UMOCKDEV_WRAPPER OR NOT TARGET ramanbench_instruments)

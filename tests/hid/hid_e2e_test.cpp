@@ -4,11 +4,13 @@
 // reconnect, and the ramanbench binary's `devices` and `power-meter` against the same node.
 // Run under the umockdev preload (ctest does it); exits 77 (skipped) outside it.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <umockdev.h>
 
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <mutex>
 #include <thread>
 
 #include "hid_mock.hpp"
