@@ -99,7 +99,7 @@ struct UmockdevHidDevice::Impl {
   UMockdevTestbed* testbed = nullptr;
   std::shared_ptr<SimPowerSensor> sensor;
   UMockdevIoctlBase* handler = nullptr;
-  int generation = -1;
+  std::atomic<int> generation{-1};  // read by the ioctl handler thread
   bool plugged = false;
   int master = -1;
   int wake = -1;
@@ -176,21 +176,21 @@ struct UmockdevHidDevice::Impl {
   void run() {
     std::vector<std::uint8_t> in;
     for (;;) {
-      int timeout_ms = 50;
+      // Wake when the next reply is due (to the microsecond), else every 50 ms.
+      std::chrono::nanoseconds wait = std::chrono::milliseconds(50);
       for (;;) {
         auto r = sensor->read_report();
         if (r.status == SimHidRead::Status::data) {
           if (::write(master, r.bytes.data(), r.bytes.size()) < 0) break;
           continue;
         }
-        if (r.status == SimHidRead::Status::pending) {
-          const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(r.ready_at - sensor->clock().now());
-          timeout_ms = static_cast<int>(std::clamp<long long>(wait.count() + 1, 0, 50));
-        }
+        if (r.status == SimHidRead::Status::pending)
+          wait = std::clamp<std::chrono::nanoseconds>(r.ready_at - sensor->clock().now(), std::chrono::nanoseconds(0), wait);
         break;
       }
+      const timespec ts{static_cast<time_t>(wait.count() / 1000000000), static_cast<long>(wait.count() % 1000000000)};
       pollfd fds[2] = {{master, POLLIN, 0}, {wake, POLLIN, 0}};
-      if (::poll(fds, 2, timeout_ms) < 0 && errno != EINTR) return;
+      if (::ppoll(fds, 2, &ts, nullptr) < 0 && errno != EINTR) return;
       if (fds[1].revents & POLLIN) return;
       if (fds[0].revents & POLLIN) {
         std::uint8_t buf[512];
@@ -249,7 +249,9 @@ bool UmockdevHidDevice::plug() {
   ::cfmakeraw(&tio);
   ::tcsetattr(impl_->master, TCSANOW, &tio);
   ::close(slave);
-  const std::string node = std::string(umockdev_testbed_get_root_dir(impl_->testbed)) + impl_->devnode();
+  gchar* root = umockdev_testbed_get_root_dir(impl_->testbed);  // a copy the caller frees
+  const std::string node = std::string(root) + impl_->devnode();
+  g_free(root);
   ::unlink(node.c_str());
   if (::symlink(name, node.c_str()) != 0) {
     error_ = "symlink " + node + ": " + std::strerror(errno);
