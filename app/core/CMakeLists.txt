@@ -7,3 +7,5 @@ ramanbench_module(core
 if(TARGET ramanbench_instruments)
   target_link_libraries(ramanbench_core PUBLIC ramanbench::instruments)
 endif()
+# Batch plans read one mixed-type key (excitation_nm) straight from toml++.
+target_link_libraries(ramanbench_core PRIVATE tomlplusplus::tomlplusplus)

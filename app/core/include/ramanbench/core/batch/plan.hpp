@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -120,9 +121,11 @@ struct Step {
 std::vector<Step> plan_steps(const Plan& plan);
 
 // `base_dir` resolves relative paths (calibration result); load_plan uses the plan's folder.
-Result<Plan> load_plan(const std::filesystem::path& path);
+// `standards` serve [processing.xaxis] standard = NAME (assets/calibration/reference_standards.json).
+Result<Plan> load_plan(const std::filesystem::path& path, std::span<const spectra::ReferenceStandard> standards = {});
 Result<Plan> load_plan_text(std::string_view toml_text, std::string source_name,
-                            const std::filesystem::path& base_dir = {});
+                            const std::filesystem::path& base_dir = {},
+                            std::span<const spectra::ReferenceStandard> standards = {});
 
 // Checks every excitation and power against the laser (tune range, max power). A number
 // out of range is an error naming its key and line; "calibrated" out of range takes the

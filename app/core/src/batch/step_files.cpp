@@ -1,0 +1,75 @@
+// Temporary file + rename per file, one syncfs per spectrum.
+#include "step_files.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fmt/format.h>
+#include <random>
+
+namespace ramanbench::core::batch {
+
+Result<void> StepFiles::put(const std::string& name, std::string_view content) {
+  static thread_local std::mt19937 rng{std::random_device{}()};
+  const auto target = dir_ / name;
+  const auto tmp = dir_ / fmt::format(".{}.tmp-{:08x}", name, rng());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return fail(Errc::io_error, fmt::format("{}: cannot create: {}", target.string(), std::strerror(errno)));
+  const char* p = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      return fail(Errc::io_error, fmt::format("{}: write failed: {}", target.string(), std::strerror(err)));
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    return fail(Errc::io_error, fmt::format("{}: write failed: {}", target.string(), std::strerror(err)));
+  }
+  if (::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    return fail(Errc::io_error, fmt::format("{}: rename failed: {}", target.string(), std::strerror(err)));
+  }
+  names_.push_back(name);
+  return {};
+}
+
+Result<void> StepFiles::flush() {
+  const int d = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (d < 0) return fail(Errc::io_error, fmt::format("{}: cannot open the folder: {}", dir_.string(), std::strerror(errno)));
+  const int rc = ::syncfs(d);
+  const int err = errno;
+  ::close(d);
+  if (rc != 0) return fail(Errc::io_error, fmt::format("{}: flush failed: {}", dir_.string(), std::strerror(err)));
+  return {};
+}
+
+bool is_temp_file_name(const std::string& name) {
+  if (name.size() < 15 || name.front() != '.') return false;
+  const auto pos = name.rfind(".tmp-");
+  if (pos == std::string::npos || name.size() - pos != 13) return false;
+  for (std::size_t i = pos + 5; i < name.size(); ++i)
+    if (!std::isxdigit(static_cast<unsigned char>(name[i]))) return false;
+  return true;
+}
+
+std::vector<std::filesystem::path> leftover_temp_files(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.is_regular_file(ec) && is_temp_file_name(e.path().filename().string())) out.push_back(e.path());
+  return out;
+}
+
+}  // namespace ramanbench::core::batch

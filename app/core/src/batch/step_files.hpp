@@ -1,0 +1,37 @@
+// The files of one spectrum, written the batch way: each file to a temporary name and renamed
+// into place, then one filesystem flush for all of them (syncfs) before the journal record.
+// write_file_atomic flushes every file and the folder separately — eight flushes a spectrum —
+// which alone would cap a run far below its rate goal; the guarantee is the same, because the
+// journal record that makes the step count is only written after the flush.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ramanbench/spectra/error.hpp"
+
+namespace ramanbench::core::batch {
+
+class StepFiles {
+ public:
+  explicit StepFiles(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  // Writes DIR/NAME through a temporary file and a rename (no flush yet).
+  Result<void> put(const std::string& name, std::string_view content);
+  // A file some other writer put in place (e.g. the PNG), recorded for the journal.
+  void adopt(const std::string& name) { names_.push_back(name); }
+  // Flushes everything written so far to disk.
+  Result<void> flush();
+  [[nodiscard]] const std::vector<std::string>& names() const { return names_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::vector<std::string> names_;
+};
+
+// Temporary files a killed run may have left (".NAME.tmp-XXXXXXXX"); removed on resume.
+std::vector<std::filesystem::path> leftover_temp_files(const std::filesystem::path& dir);
+bool is_temp_file_name(const std::string& name);
+
+}  // namespace ramanbench::core::batch
