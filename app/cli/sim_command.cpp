@@ -1,10 +1,11 @@
 // `ramanbench sim laser (--modbus-tcp HOST:PORT | --modbus-rtu PATH) [--watchdog-ms N]
-// [--warmup-ms N] [--fault SPEC]...`: the RBL-1 laser as a real Modbus server. Faults at run
+// [--warmup-ms N] [--tune-range-nm MIN:MAX] [--fault SPEC]...`: the RBL-1 laser as a real Modbus server. Faults at run
 // time: one SPEC per line on standard input (e.g. `echo interlock-open > fifo` with stdin a FIFO).
 #include <fmt/core.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
 #include <memory>
 #include <thread>
 
@@ -23,6 +24,9 @@ struct SimArgs {
   int unit = 1;
   bool allow_remote = false;
   std::vector<std::string> faults;
+  std::string tune_range_nm;      // "MIN:MAX", reported in TUNE_MIN/TUNE_MAX (IR11-14)
+  double tune_rate_nm_per_s = 0;  // 0: the model's default
+  double wavelength_nm = 0;       // 0: the model's default
 };
 
 int run_sim_laser(const SimArgs& a) {
@@ -36,6 +40,23 @@ int run_sim_laser(const SimArgs& a) {
   LaserSimConfig config;
   config.watchdog_timeout = std::chrono::milliseconds(a.watchdog_ms);
   config.warmup = std::chrono::milliseconds(a.warmup_ms);
+  if (!a.tune_range_nm.empty()) {
+    // A tunable source over the excitation sweep (e.g. 320:1100 for 325, 735 and 1100 nm).
+    double lo = 0, hi = 0;
+    char tail = 0;
+    if (std::sscanf(a.tune_range_nm.c_str(), "%lf:%lf%c", &lo, &hi, &tail) != 2 || !(lo > 0) || !(hi >= lo) || hi > 4000)
+      return report_error("sim laser", fmt::format("--tune-range-nm '{}': expected MIN:MAX in nm, 0 < MIN <= MAX <= 4000", a.tune_range_nm));
+    config.tune_min_nm = lo;
+    config.tune_max_nm = hi;
+    if (config.wavelength_nm < lo || config.wavelength_nm > hi) config.wavelength_nm = lo;
+  }
+  if (a.wavelength_nm > 0) {
+    if (a.wavelength_nm < config.tune_min_nm || a.wavelength_nm > config.tune_max_nm)
+      return report_error("sim laser", fmt::format("--wavelength-nm {}: outside the tune range {} ... {} nm", a.wavelength_nm,
+                                                   config.tune_min_nm, config.tune_max_nm));
+    config.wavelength_nm = a.wavelength_nm;
+  }
+  if (a.tune_rate_nm_per_s > 0) config.tune_rate_nm_per_s = a.tune_rate_nm_per_s;
   ModbusSimServer server(config, a.unit);
   std::string where;
   if (!a.tcp.empty()) {
@@ -98,6 +119,9 @@ void add_sim_command(CLI::App& root, CommandRun& run) {
   rtu->excludes(tcp);
   laser->add_option("--watchdog-ms", args->watchdog_ms, "Device watchdog timeout (HR4 default)")->check(CLI::Range(200, 10000));
   laser->add_option("--warmup-ms", args->warmup_ms, "Warm-up time (HR6 default)")->check(CLI::Range(0, 60000));
+  laser->add_option("--tune-range-nm", args->tune_range_nm, "Tunable range MIN:MAX in nm (default 770:800)");
+  laser->add_option("--tune-rate-nm-per-s", args->tune_rate_nm_per_s, "Tuning speed (default 10 nm/s)")->check(CLI::Range(0.01, 100000.0));
+  laser->add_option("--wavelength-nm", args->wavelength_nm, "Wavelength at power-up (default 785, or MIN of the range)");
   laser->add_option("--unit", args->unit, "Modbus unit id")->check(CLI::Range(1, 247));
   laser->add_flag("--allow-remote", args->allow_remote, "Allow binding to a non-loopback address");
   laser->add_option("--fault", args->faults,

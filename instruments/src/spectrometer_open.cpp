@@ -1,5 +1,7 @@
 // open_spectrometer(URI): usb://VID:PID through libusb with the model table choosing the
 // driver, or sim:MODEL with a simulated device behind the in-process transport.
+#include <cstdlib>
+
 #include "ramanbench/instruments/discovery.hpp"
 #include "ramanbench/instruments/ocean_spectrometer.hpp"
 #include "ramanbench/instruments/sim_spectro_device.hpp"
@@ -7,6 +9,41 @@
 #include "ramanbench/instruments/wasatch_spectrometer.hpp"
 
 namespace ramanbench::instruments {
+namespace {
+
+// sim:MODEL?unplug_after=N: the simulated device is pulled out after N acquisitions, so
+// the driver sees the same "no device" errors as a real unplug and a reconnect fails.
+class UnplugAfter final : public Spectrometer {
+ public:
+  UnplugAfter(std::unique_ptr<Spectrometer> inner, std::shared_ptr<SimUsbDevice> device, long long after)
+      : inner_(std::move(inner)), device_(std::move(device)), left_(after) {}
+  const SpectrometerIdentity& identity() const override { return inner_->identity(); }
+  std::size_t pixel_count() const override { return inner_->pixel_count(); }
+  const std::vector<double>& wavelength_coeffs() const override { return inner_->wavelength_coeffs(); }
+  IntegrationLimits integration_limits() const override { return inner_->integration_limits(); }
+  Microseconds integration() const override { return inner_->integration(); }
+  Result<void> set_integration(Microseconds t) override { return inner_->set_integration(t); }
+  Result<void> set_averaging(int scans) override { return inner_->set_averaging(scans); }
+  int averaging() const override { return inner_->averaging(); }
+  Result<SpectrumFrame> acquire(const AcquireOptions& options, std::stop_token stop) override {
+    if (left_-- <= 0) device_->set_unplugged(true);
+    return inner_->acquire(options, std::move(stop));
+  }
+  std::optional<double> excitation_nm() const override { return inner_->excitation_nm(); }
+  std::optional<double> saturation_counts() const override { return inner_->saturation_counts(); }
+  Result<double> detector_temperature_c() override { return inner_->detector_temperature_c(); }
+  Result<void> set_cooler(bool on, std::optional<double> setpoint_c) override { return inner_->set_cooler(on, setpoint_c); }
+  BuiltinLaser* builtin_laser() override { return inner_->builtin_laser(); }
+  Result<void> reconnect() override { return inner_->reconnect(); }
+  std::uint64_t bad_frames() const override { return inner_->bad_frames(); }
+
+ private:
+  std::unique_ptr<Spectrometer> inner_;
+  std::shared_ptr<SimUsbDevice> device_;
+  long long left_;
+};
+
+}  // namespace
 
 Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, const SpectrometerOpenOptions& options) {
   auto uri = parse_spectrometer_uri(text);
@@ -36,11 +73,24 @@ Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, c
   if (options.virtual_time) clock = std::make_shared<ManualSimClock>();
   auto dev = make_sim_spectrometer_device(uri->sim_model, std::move(scene), clock);
   if (!dev) return tl::unexpected(dev.error());
-  if (uri->sim_model == "wasatch-785") return open_wasatch_spectrometer(sim_opener(*dev));
-  OceanOpenOptions o;
-  o.init_wait = std::chrono::milliseconds(0);
-  o.drain_timeout = std::chrono::milliseconds(0);
-  return open_ocean_spectrometer(sim_opener(*dev), o);
+  Result<std::unique_ptr<Spectrometer>> opened;
+  if (uri->sim_model == "wasatch-785") {
+    opened = open_wasatch_spectrometer(sim_opener(*dev));
+  } else {
+    OceanOpenOptions o;
+    o.init_wait = std::chrono::milliseconds(0);
+    o.drain_timeout = std::chrono::milliseconds(0);
+    opened = open_ocean_spectrometer(sim_opener(*dev), o);
+  }
+  if (!opened) return opened;
+  if (auto u = uri->param("unplug_after")) {
+    char* end = nullptr;
+    const long long n = std::strtoll(u->c_str(), &end, 10);
+    if (u->empty() || *end != '\0' || n < 0)
+      return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': unplug_after must be a count of acquisitions >= 0");
+    return std::unique_ptr<Spectrometer>(std::make_unique<UnplugAfter>(std::move(*opened), *dev, n));
+  }
+  return opened;
 }
 
 }  // namespace ramanbench::instruments

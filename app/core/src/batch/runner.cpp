@@ -121,6 +121,8 @@ struct Runner {
 
   void progress(const std::string& text) {
     step_text = text;
+    // Progress is reported several times a spectrum: the natural place to renew the lease.
+    if (laser) laser->renew();
     if (!opt.on_progress) return;
     Progress p;
     p.done = done.size();
@@ -151,13 +153,14 @@ struct Runner {
     auto l = instruments::open_laser(plan.instruments.laser_uri, lo);
     if (!l) return fail(l.error().code, fmt::format("laser '{}': {}", plan.instruments.laser_uri, l.error().message));
     LaserWorkerOptions wo;
-    // The lease must outlive the longest call the runner blocks in (one spectrum's exposures).
+    // The lease must outlive the longest gap between renewals: one spectrum's exposures plus
+    // its processing and writing (renewed around each acquisition and at each progress step).
     double longest_ms = 0;
     for (const auto& s : plan.samples)
       longest_ms = std::max(longest_ms, s.integration_ms.value_or(plan.acquisition.integration_ms) *
                                             s.accumulations.value_or(plan.acquisition.accumulations));
     longest_ms = std::max(longest_ms, plan.acquisition.integration_ms * std::max(1, plan.acquisition.dark_frames));
-    wo.lease = std::chrono::milliseconds(1000 + static_cast<long long>(2 * longest_ms));
+    wo.lease = std::chrono::milliseconds(2000 + static_cast<long long>(2 * longest_ms));
     worker = std::make_unique<LaserWorker>(std::move(*l), instruments::SteadyClock::instance(), wo);
     if (auto s = worker->start(); !s)
       return fail(s.error().code, fmt::format("laser '{}': {}", plan.instruments.laser_uri, s.error().message));
@@ -336,7 +339,9 @@ struct Runner {
   // ---- spectrometer ----
 
   Result<instruments::SpectrumFrame> acquire(instruments::Spectrometer& dev, const std::string& uri) {
+    laser->renew();
     auto f = dev.acquire({plan.acquisition.electric_dark, plan.acquisition.nonlinearity}, opt.stop);
+    laser->renew();
     if (f) return f;
     if (f.error().code == Errc::cancelled || opt.stop.stop_requested()) return f;
     // One reconnect (an unplug and replug, or a glitch); a second failure ends the run.
