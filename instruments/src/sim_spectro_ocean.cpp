@@ -35,6 +35,8 @@ SimOceanDevice::SimOceanDevice(const OceanModel& model, SimScene scene, std::sha
   // A Raman configuration: USB2000+ 780-1025 nm (785 nm lasers), USB4000 528-678 nm (532 nm).
   std::vector<double> c = model.pixels == 2048 ? std::vector<double>{779.8, 0.1254, -1.1e-6, 0}
                                                : std::vector<double>{528.2, 0.0402, -6.2e-7, 0};
+  if (scene_.range_nm)
+    c = {scene_.range_nm->first, (scene_.range_nm->second - scene_.range_nm->first) / static_cast<double>(model.pixels - 1), 0, 0};
   slots_[0] = serial;
   for (int i = 0; i < 4; ++i) slots_[1 + i] = fmt_g(c[static_cast<std::size_t>(i)]);
   slots_[5] = "0";

@@ -1,5 +1,6 @@
 // open_spectrometer(URI): usb://VID:PID through libusb with the model table choosing the
 // driver, or sim:MODEL with a simulated device behind the in-process transport.
+#include <cstdio>
 #include <cstdlib>
 
 #include "ramanbench/instruments/discovery.hpp"
@@ -68,6 +69,15 @@ Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, c
     if (!spec) return tl::unexpected(spec.error());
     const LaserIllumination ill{spec->emitting, spec->power_mw, spec->wavelength_nm};
     scene.laser = [ill] { return ill; };
+  }
+  if (auto r = uri->param("range_nm")) {
+    double lo = 0, hi = 0;
+    char tail = 0;
+    if (std::sscanf(r->c_str(), "%lf:%lf%c", &lo, &hi, &tail) != 2 || !(lo >= 150) || !(hi > lo) || hi > 3000)
+      return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': range_nm must be LO:HI in nm, 150 <= LO < HI <= 3000");
+    if (uri->sim_model == "wasatch-785")
+      return fail(Errc::unsupported, "uri '" + std::string(text) + "': range_nm applies to the Ocean simulators only");
+    scene.range_nm = std::make_pair(lo, hi);
   }
   std::shared_ptr<SimSpectroClock> clock;
   if (options.virtual_time) clock = std::make_shared<ManualSimClock>();

@@ -75,9 +75,9 @@ Result<SpectrometerUri> parse_spectrometer_uri(std::string_view uri) {
     if (path.empty()) return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': missing model after sim:");
     out.sim_model = std::string(path);
     for (const auto& [k, v] : out.query)
-      if (k != "sample" && k != "laser" && k != "seed" && k != "unplug_after")
+      if (k != "sample" && k != "laser" && k != "seed" && k != "unplug_after" && k != "range_nm")
         return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': unknown key '" + k +
-                                                "' (sample, laser, seed, unplug_after)");
+                                                "' (sample, laser, seed, unplug_after, range_nm)");
   }
   return out;
 }

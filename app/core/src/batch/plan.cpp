@@ -35,7 +35,8 @@ PlanLocation location(const ConfigTable& t, std::string_view key, const std::str
 template <class T>
 Result<T> in_range(const ConfigTable& t, std::string_view key, T value, T lo, T hi, std::string_view unit) {
   if (value < lo || value > hi)
-    return tl::unexpected(t.error_at(key, fmt::format("{} {} out of range {} ... {} {}", value, unit, lo, hi, unit)));
+    return tl::unexpected(unit.empty() ? t.error_at(key, fmt::format("{} out of range {} ... {}", value, lo, hi))
+                                       : t.error_at(key, fmt::format("{} {} out of range {} ... {} {}", value, unit, lo, hi, unit)));
   return value;
 }
 

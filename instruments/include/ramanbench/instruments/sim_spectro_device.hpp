@@ -132,6 +132,9 @@ struct SimScene {
   LaserIlluminationFn laser;  // external laser; empty = the built-in one (Wasatch) or dark
   DetectorModel detector;
   double temperature_c = 25;
+  // Ocean simulators: the grating's span instead of the model's Raman configuration (a unit
+  // set up for another excitation, e.g. 320:420 nm for 325 nm), linear over the pixels.
+  std::optional<std::pair<double, double>> range_nm;
 };
 
 // Ocean legacy protocol (USB2000+, USB4000): bulk commands on 0x01, replies on 0x81, frames
