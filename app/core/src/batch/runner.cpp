@@ -66,7 +66,7 @@ class LaserControl {
       if (s->polls > first_poll && pred(*s)) return {};
       if (stop_.stop_requested()) return fail(Errc::cancelled, "stopped by request");
       if (Clock::now() >= deadline) return fail(Errc::timeout, fmt::format("laser did not {} within {} ms", what, timeout.count()));
-      std::this_thread::sleep_for(2ms);
+      std::this_thread::sleep_for(200us);
     }
   }
 
@@ -153,6 +153,9 @@ struct Runner {
     auto l = instruments::open_laser(plan.instruments.laser_uri, lo);
     if (!l) return fail(l.error().code, fmt::format("laser '{}': {}", plan.instruments.laser_uri, l.error().message));
     LaserWorkerOptions wo;
+    // Each spectrum waits for a status read after its exposure, so the poll period bounds
+    // the rate at short integration times.
+    wo.poll_period = std::chrono::milliseconds(2);
     // The lease must outlive the longest gap between renewals: one spectrum's exposures plus
     // its processing and writing (renewed around each acquisition and at each progress step).
     double longest_ms = 0;
@@ -425,7 +428,13 @@ struct Runner {
     const auto before = laser->snapshot();
     auto frame = acquire(**dev, uri);
     if (!frame) return tl::unexpected(frame.error());
-    // A spectrum is only good if the laser emitted throughout its exposure.
+    // A spectrum is only good if the laser emitted throughout its exposure: it counts once a
+    // status read after the exposure ended still shows EMITTING (at most one poll period).
+    const auto exposure_end = Clock::now();
+    if (auto w = laser->wait_for([&](const LaserSnapshot& sn) { return sn.status.read_at >= exposure_end || !sn.connected; }, 5s,
+                                 "report its status after the exposure");
+        !w)
+      return tl::unexpected(w.error());
     if (auto c = check_emitting(); !c) return tl::unexpected(c.error());
     const auto after = laser->snapshot();
     if (after->status.state != LaserState::emitting)
