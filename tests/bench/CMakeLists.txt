@@ -17,3 +17,7 @@ set_target_properties(ramanbench-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMA
 add_test(NAME bench.smoke COMMAND ramanbench-bench --benchmark_min_time=0.001 --benchmark_filter=.)
 set_tests_properties(bench.smoke PROPERTIES LABELS bench TIMEOUT 600
                      ENVIRONMENT "RAMANBENCH_SHARED_DIR=${RAMANBENCH_SHARED_DIR}")
+# The batch runner's rate (batch_bench.cpp) needs the app core.
+if(TARGET ramanbench_core)
+  target_link_libraries(ramanbench-bench PRIVATE ramanbench::core)
+endif()

@@ -1,4 +1,4 @@
-// The run journal: JSON lines appended with O_APPEND and fsync'd per done step. A crash can
+// The run journal: JSON lines appended with O_APPEND. A crash can
 // only tear the last line, which readers ignore and append_to() cuts off before appending.
 #include "ramanbench/core/batch/journal.hpp"
 
@@ -177,7 +177,7 @@ Result<void> Journal::append_line(const std::string& line, bool sync) {
   return {};
 }
 
-Result<void> Journal::record_done(const SummaryRow& row) { return append_line(row_json(row).dump(), true); }
+Result<void> Journal::record_done(const SummaryRow& row, bool sync) { return append_line(row_json(row).dump(), sync); }
 
 Result<void> Journal::record_event(const std::string& kind, const std::string& message) {
   const json e{{"type", "event"}, {"kind", kind}, {"message", message}, {"time_utc", spectra::utc_now_iso8601()}};

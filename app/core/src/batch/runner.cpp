@@ -111,6 +111,7 @@ struct Runner {
   bool warmed_up = false;
   std::size_t done_here = 0;
   Clock::time_point started = Clock::now();
+  Clock::time_point last_sync = Clock::now();
   std::string step_text;
 
   Runner(Plan p, const RunOptions& o) : plan(std::move(p)), opt(o) {}
@@ -479,7 +480,6 @@ struct Runner {
     progress(label + ": writing");
     StepFiles files(opt.out_dir);
     if (auto w = write(step, spectrum, dark, files, row); !w) return tl::unexpected(w.error());
-    if (auto fl = files.flush(); !fl) return tl::unexpected(fl.error());
     row.files = files.names();
     return row;
   }
@@ -583,6 +583,10 @@ struct Runner {
         fault = Fault{j.error().message, false};
         break;
       }
+      if (auto fl = sync_if_due(false); !fl) {
+        fault = Fault{fl.error().message, false};
+        break;
+      }
       // The summary row is a convenience copy of the journal; a resume rebuilds the file.
       if (auto a = append_summary(*row); !a) {
         fault = Fault{a.error().message, false};
@@ -593,8 +597,9 @@ struct Runner {
       progress(fmt::format("{} written", step.stem));
     }
 
-    // Laser off first, whatever happened; then the final summary.
+    // Laser off first, whatever happened; then what was written goes to disk.
     const auto off = laser_off();
+    if (auto fl = sync_if_due(true); !fl && !fault) fault = Fault{fl.error().message, false};
     worker->stop();
     report.laser_shutdown = off ? "emission off (verified), disconnected" : "emission off failed: " + off.error().message;
     if (!off && !fault) fault = Fault{report.laser_shutdown, false};
@@ -615,6 +620,14 @@ struct Runner {
     for (const auto& [i, r] : done) report.spectra.push_back(r);
     progress(report.outcome == RunOutcome::completed ? "completed" : report.reason);
     return report;
+  }
+
+  // Group commit: one syncfs flushes the spectra files and the journal records together.
+  Result<void> sync_if_due(bool force) {
+    const auto now = Clock::now();
+    if (!force && now - last_sync < opt.sync_interval) return {};
+    last_sync = now;
+    return StepFiles(opt.out_dir).flush();
   }
 
   Result<void> append_summary(const SummaryRow& row) {

@@ -1,8 +1,7 @@
 // The files of one spectrum, written the batch way: each file to a temporary name and renamed
-// into place, then one filesystem flush for all of them (syncfs) before the journal record.
-// write_file_atomic flushes every file and the folder separately — eight flushes a spectrum —
-// which alone would cap a run far below its rate goal; the guarantee is the same, because the
-// journal record that makes the step count is only written after the flush.
+// into place (a reader or a resume never sees half a file), flushed to disk later together
+// with the journal by one syncfs (group commit). write_file_atomic flushes every file and its
+// folder — eight flushes a spectrum — which on a busy disk caps a run far below its rate goal.
 #pragma once
 
 #include <filesystem>
@@ -21,7 +20,7 @@ class StepFiles {
   Result<void> put(const std::string& name, std::string_view content);
   // A file some other writer put in place (e.g. the PNG), recorded for the journal.
   void adopt(const std::string& name) { names_.push_back(name); }
-  // Flushes everything written so far to disk.
+  // Flushes everything written so far on this folder's filesystem to disk.
   Result<void> flush();
   [[nodiscard]] const std::vector<std::string>& names() const { return names_; }
 

@@ -1,5 +1,5 @@
-// The run journal (DIR/journal.jsonl): append-only, one JSON line per event, fsync'd after
-// each spectrum's files are atomically in place. A header line carries the plan hash; a
+// The run journal (DIR/journal.jsonl): append-only, one JSON line per event; a step's record
+// is appended only after its files are atomically in place, and reaches the disk with them. A header line carries the plan hash; a
 // torn last line (crash mid-append) is ignored. --resume reads it to skip done steps.
 #pragma once
 
@@ -35,8 +35,8 @@ class Journal {
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
 
-  // One done step, written and fsync'd before it returns.
-  Result<void> record_done(const SummaryRow& row);
+  // One done step, appended (made durable by the runner's group commit, or with sync).
+  Result<void> record_done(const SummaryRow& row, bool sync = false);
   // Free-form events (start, resume, fault, stop), not fsync'd.
   Result<void> record_event(const std::string& kind, const std::string& message);
 

@@ -45,7 +45,11 @@ struct RunOptions {
   int regulation_max_steps = 12;
   // Simulated spectrometers only: exposures take no wall-clock time (benchmarks, tests).
   bool virtual_time = false;
-  std::filesystem::path profile_dir;  // laser profiles; empty: RAMANBENCH_ASSETS/devices
+  // Files and journal records reach the disk together (one syncfs) at most this long after
+  // a spectrum; 0 flushes after every spectrum. A killed process loses nothing either way (the
+  // kernel keeps what was written); a power cut loses at most this span, which --resume re-takes.
+  std::chrono::milliseconds sync_interval{100};
+  std::filesystem::path profile_dir;  // laser profiles
   std::string software_version;
 };
 
