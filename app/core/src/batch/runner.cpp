@@ -1,7 +1,8 @@
 // The batch runner (see runner.hpp). One thread runs the plan; the laser has its worker
 // (LaserWorker: polling, heartbeats, the safety policy), the spectrometers are owned by the
-// runner. Order per spectrum: files in place → one flush → journal record (fsync) → summary
-// row, so a kill at any moment leaves either a journaled step or one that a resume re-does.
+// runner. Order per spectrum: every file renamed into place → journal record → summary row;
+// files and journal reach the disk together by a group commit (syncfs). A kill at any moment
+// leaves either a journaled step with complete files or one that a resume re-takes.
 #include "ramanbench/core/batch/runner.hpp"
 
 #include <fmt/format.h>
