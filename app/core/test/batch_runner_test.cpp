@@ -15,6 +15,7 @@
 #include "ramanbench/core/batch/runner.hpp"
 #include "ramanbench/instruments/modbus_client.hpp"
 #include "ramanbench/instruments/modbus_sim_server.hpp"
+#include "ramanbench/instruments/spectrometer.hpp"
 #include "ramanbench/spectra/atomic_file.hpp"
 #include "ramanbench/spectra/formats.hpp"
 #include "ramanbench/test_support.hpp"
@@ -320,4 +321,22 @@ TEST(BatchRunner, UnwritableOutputFolderFailsBeforeTheLaserEmits) {
   ASSERT_FALSE(rep);
   EXPECT_NE(rep.error().message.find("cannot create the output folder"), std::string::npos) << rep.error().message;
   EXPECT_FALSE(laser.server.emission_enable());
+}
+
+// The simulated units a sweep plan names per excitation range (sim:...?range_nm=LO:HI).
+TEST(BatchRunner, SimulatedSpectrometerSetUpForAnotherExcitation) {
+  auto uv = instruments::open_spectrometer("sim:usb2000plus?sample=rb-film&range_nm=320:420", {});
+  ASSERT_TRUE(uv) << uv.error().message;
+  const auto wl = (*uv)->wavelengths_nm();
+  ASSERT_EQ(wl.size(), 2048u);
+  EXPECT_NEAR(wl.front(), 320, 1e-9);
+  EXPECT_NEAR(wl.back(), 420, 1e-4);  // the EEPROM keeps the coefficients as text
+  for (const char* bad : {"sim:usb2000plus?range_nm=420:320", "sim:usb2000plus?range_nm=abc", "sim:wasatch-785?range_nm=800:900"}) {
+    auto b = instruments::open_spectrometer(bad, {});
+    ASSERT_FALSE(b) << bad;
+    EXPECT_NE(b.error().message.find("range_nm"), std::string::npos) << b.error().message;
+  }
+  auto u = instruments::open_spectrometer("sim:usb2000plus?unplug_after=x", {});
+  ASSERT_FALSE(u);
+  EXPECT_NE(u.error().message.find("unplug_after"), std::string::npos) << u.error().message;
 }
