@@ -442,6 +442,8 @@ struct Runner {
     if (after->status.state != LaserState::emitting)
       return fail(Errc::safety, fmt::format("laser left EMITTING during the exposure ({})", emission_fault(*after)));
 
+    if (frame->saturated_pixels > 0)
+      log(fmt::format("warning: {}: {} saturated pixels (lower power_mw or integration_ms)", step.stem, frame->saturated_pixels));
     auto spectrum = instruments::to_spectrum(**dev, *frame, s.name);
     auto& m = spectrum.meta;
     m.title = fmt::format("{} {} {:.2f} nm repeat {}", plan.name, s.name, ex.wavelength_nm, step.repeat);
