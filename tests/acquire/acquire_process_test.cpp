@@ -151,14 +151,20 @@ TEST(AcquireProcess, KillNineAtRandomMomentsThenResumeGivesEverySpectrumOnce) {
     const auto plan = write_plan(dir, plan_text("sim:laser?warmup_ms=0", repeats, 5));
     const auto out = dir / "out";
     std::mt19937 rng(seed);
-    std::uniform_int_distribution<int> moment_ms(20, 900);
     int kills = 0;
     for (int attempt = 0; attempt < 12; ++attempt) {
       const bool resume = fs::exists(out / "journal.jsonl");
+      const auto rows = core::batch::read_summary(out / "summary.csv");
+      const int done = rows ? static_cast<int>(rows->size()) : 0;
       ChildProcess p(acquire(plan, out, resume));
-      if (kills < 3) {
-        // A random moment of the run: darks, laser, exposure, writing, journal, summary.
-        std::this_thread::sleep_for(std::chrono::milliseconds(moment_ms(rng)));
+      if (kills < 3 && done < repeats - 3) {
+        // A random moment of the run, whatever the machine's speed: after a random number of
+        // spectra (0: during start-up and darks), plus up to 25 ms into the next one.
+        const int after = std::uniform_int_distribution<int>(done, repeats - 2)(rng);
+        if (after > done) {
+          ASSERT_TRUE(p.wait_for(fmt::format("[{}/{}]", after, repeats), 120s)) << p.output();
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(0, 25000)(rng)));
         p.signal(SIGKILL);
         const auto rc = p.wait(20s);
         ASSERT_TRUE(rc);
@@ -176,6 +182,7 @@ TEST(AcquireProcess, KillNineAtRandomMomentsThenResumeGivesEverySpectrumOnce) {
       break;
     }
     RecordProperty(fmt::format("kills_seed_{}", seed), kills);
+    EXPECT_GE(kills, 1) << "seed " << seed;
     check_outputs(out, repeats);
   }
 }
@@ -237,7 +244,7 @@ TEST(AcquireProcess, DiskFullStopsTheRunKeepsWhatWasWrittenAndResumeCompletes) {
   TempDir dir;
   const auto mnt = dir / "small";
   fs::create_directories(mnt);
-  // A 200 kB filesystem: room for a few spectra (each ~100 kB of CSV, JCAMP-DX and JSON).
+  // A 400 kB filesystem: room for a few spectra (each ~100 kB of CSV, JCAMP-DX and JSON).
   if (::mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=400k") != 0)
     GTEST_SKIP() << "cannot mount a tmpfs here (" << std::strerror(errno) << "); the disk-full test needs one";
   struct Unmount {
