@@ -578,8 +578,9 @@ struct Runner {
       last_sample = step.sample;
       auto row = take(step);
       if (!row) {
-        const bool stopped = row.error().code == Errc::cancelled;
-        fault = Fault{stopped ? row.error().message : fmt::format("{}: {}", step.stem, row.error().message), stopped};
+        // A stop request may surface as any device's own "cancelled" error: one reason for all.
+        const bool stopped = row.error().code == Errc::cancelled || opt.stop.stop_requested();
+        fault = Fault{stopped ? std::string("stopped by request") : fmt::format("{}: {}", step.stem, row.error().message), stopped};
         break;
       }
       if (auto j = journal->record_done(*row); !j) {
