@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   cli::add_spectrometer_command(app, run);
   cli::add_devices_command(app, run);
   cli::add_power_meter_command(app, run);
+  cli::add_acquire_command(app, run);
 
   try {
     app.parse(argc, argv);

@@ -9,3 +9,5 @@ if(TARGET ramanbench_instruments)
 endif()
 # The series recorder writes HDF5 through the serial C API.
 target_link_libraries(ramanbench_core PRIVATE PkgConfig::HDF5)
+# Batch plans read one mixed-type key (excitation_nm) straight from toml++.
+target_link_libraries(ramanbench_core PRIVATE tomlplusplus::tomlplusplus)
