@@ -172,3 +172,62 @@ TEST(SweepReport, WritesCsvPngAndMarkdown) {
   ss << md.rdbuf();
   EXPECT_NE(ss.str().find("| 1100.000 (best) | 4 |"), std::string::npos) << ss.str();
 }
+
+#include "ramanbench/core/processing_outputs.hpp"
+
+// The loader reads back what write_processing_outputs wrote, with the nm axis turned into
+// Raman shift and the fitted amplitudes as band heights.
+TEST(SweepReport, LoadsWhatTheWritersWrote) {
+  spectra::Spectrum in;
+  in.x_unit = spectra::XUnit::wavelength_nm;
+  in.meta.excitation_nm = 785.0;
+  in.meta.laser_power_mw = 80.0;
+  in.meta.integration_time = std::chrono::duration<double, std::milli>(250.0);
+  in.meta.sample = "rb-film";
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> noise(0, 3);
+  for (int i = 0; i < 1024; ++i) {
+    const double nm = 800 + 0.2 * i;
+    const double shift = 1e7 / 785.0 - 1e7 / nm;
+    const double d = (shift - 1250) / 15;
+    in.x.push_back(nm);
+    in.y.push_back(500 + 0.2 * i + 900 / (1 + d * d) + noise(rng));
+  }
+  spectra::PipelineConfig cfg;
+  cfg.baseline.method = spectra::BaselineMethod::arpls;
+  cfg.baseline.lam = 1e6;
+  cfg.peaks.prominence_rel = 0.2;
+  cfg.peaks.fit = spectra::PeakShape::lorentzian;
+  auto t = core::run_timed(in, cfg);
+  ASSERT_TRUE(t) << t.error().message;
+  ASSERT_EQ(t->result.peaks.size(), 1u);
+  test::TempDir dir;
+  core::OutputOptions oo;
+  oo.png = false;
+  auto w = core::write_processing_outputs(dir.path(), "rb_ex785", t->result, cfg, t->timings, t->total_ms, oo);
+  ASSERT_TRUE(w) << w.error().message;
+
+  auto s = load_sweep_spectrum(dir.path() / "rb_ex785", "rb-film", 1);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->excitation_nm, 785.0);
+  EXPECT_EQ(s->power_mw, 80.0);
+  EXPECT_EQ(s->integration_ms, 250.0);
+  EXPECT_EQ(s->noise_sigma, t->result.noise);
+  ASSERT_EQ(s->shift_cm1.size(), t->result.x.size());
+  EXPECT_NEAR(s->shift_cm1[10], 1e7 / 785.0 - 1e7 / t->result.x[10], 1e-9);
+  EXPECT_EQ(s->corrected[10], t->result.corrected[10]);
+  ASSERT_EQ(s->peak_shifts_cm1.size(), 1u);
+  EXPECT_NEAR(s->peak_shifts_cm1[0], 1250, 2);
+  ASSERT_TRUE(t->result.peaks[0].fit);
+  EXPECT_EQ(s->peak_heights[0], t->result.peaks[0].fit->height.value);
+  EXPECT_NEAR(s->peak_heights[0], 900, 30);
+
+  auto measured = load_sweep_spectrum(dir.path() / "rb_ex785", "rb-film", 1, 61.5);
+  ASSERT_TRUE(measured);
+  EXPECT_EQ(measured->power_mw, 61.5);
+
+  std::filesystem::remove(dir.path() / "rb_ex785.peaks.csv");
+  auto missing = load_sweep_spectrum(dir.path() / "rb_ex785", "rb-film", 1);
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().message.find("rb_ex785.peaks.csv"), std::string::npos) << missing.error().message;
+}

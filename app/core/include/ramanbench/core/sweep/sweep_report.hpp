@@ -91,3 +91,15 @@ Result<std::vector<std::filesystem::path>> write_sweep_report(const std::filesys
 std::string format_sweep_table(const SweepResult& result);
 
 }  // namespace ramanbench::core::sweep
+
+namespace ramanbench::core::sweep {
+
+// Reads one processed spectrum back from the files the batch runner (or `ramanbench process`)
+// wrote: STEM.json (metadata, noise sigma), STEM.csv (x, corrected) and STEM.peaks.csv. An x
+// axis in nm is converted to Raman shift with the metadata's excitation wavelength.
+// `power_mw`, when given, replaces the metadata's laser power (e.g. the power measured at the
+// sample). Errors name the file and line.
+Result<SweepSpectrum> load_sweep_spectrum(const std::filesystem::path& stem, std::string sample, int repeat,
+                                          std::optional<double> power_mw = std::nullopt);
+
+}  // namespace ramanbench::core::sweep
