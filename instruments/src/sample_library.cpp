@@ -59,8 +59,29 @@ double silicon_qe(double nm) {
   return 0.85 * blue * red;
 }
 
+double ingaas_qe(double nm) {
+  if (nm < 800 || nm > 1800) return 0;
+  const double blue = 1.0 / (1.0 + std::exp(-(nm - 920) / 15));
+  const double red = 1.0 / (1.0 + std::exp((nm - 1650) / 20));
+  return 0.8 * blue * red;
+}
+
+double detector_qe(DetectorMaterial material, double nm) {
+  return material == DetectorMaterial::ingaas ? ingaas_qe(nm) : silicon_qe(nm);
+}
+
+DetectorModel ingaas_detector() {
+  DetectorModel d;
+  d.material = DetectorMaterial::ingaas;
+  d.bias_counts = 1500;
+  d.dark_counts_per_ms = 6;   // TEC-cooled to about -15 degC, still far above silicon
+  d.read_noise_counts = 18;
+  d.gain_counts_per_electron = 0.4;
+  return d;
+}
+
 std::vector<double> expected_signal_e_per_ms(const SampleModel& sample, const LaserIllumination& laser,
-                                             std::span<const double> wavelengths_nm) {
+                                             std::span<const double> wavelengths_nm, DetectorMaterial material) {
   std::vector<double> out(wavelengths_nm.size(), 0.0);
   if (!laser.emitting || laser.power_mw <= 0 || laser.wavelength_nm <= 0) return out;
   const double ex = laser.wavelength_nm;
@@ -86,7 +107,7 @@ std::vector<double> expected_signal_e_per_ms(const SampleModel& sample, const La
     raman *= sample.raman_strength * std::pow(nu_s / nu_ref, 4);
     const double fz = (nm - fluor_centre) / 120;
     const double fluor = fluor_scale * std::exp(-fz * fz);
-    out[i] = (raman + fluor) * laser.power_mw * silicon_qe(nm);
+    out[i] = (raman + fluor) * laser.power_mw * detector_qe(material, nm);
   }
   return out;
 }

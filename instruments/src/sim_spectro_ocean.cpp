@@ -35,6 +35,10 @@ SimOceanDevice::SimOceanDevice(const OceanModel& model, SimScene scene, std::sha
   // A Raman configuration: USB2000+ 780-1025 nm (785 nm lasers), USB4000 528-678 nm (532 nm).
   std::vector<double> c = model.pixels == 2048 ? std::vector<double>{779.8, 0.1254, -1.1e-6, 0}
                                                : std::vector<double>{528.2, 0.0402, -6.2e-7, 0};
+  if (scene_.range_nm) {
+    const auto [lo, hi] = *scene_.range_nm;
+    c = {lo, (hi - lo) / static_cast<double>(model.pixels - 1), 0, 0};
+  }
   slots_[0] = serial;
   for (int i = 0; i < 4; ++i) slots_[1 + i] = fmt_g(c[static_cast<std::size_t>(i)]);
   slots_[5] = "0";
@@ -138,7 +142,7 @@ std::vector<std::uint8_t> SimOceanDevice::render_frame(double integration_ms) {
   const LaserIllumination laser = scene_.laser ? scene_.laser() : LaserIllumination{};
   if (!cache_valid_ || laser.emitting != cached_for_.emitting || laser.power_mw != cached_for_.power_mw ||
       laser.wavelength_nm != cached_for_.wavelength_nm) {
-    signal_cache_ = expected_signal_e_per_ms(scene_.sample, laser, wavelengths_nm_);
+    signal_cache_ = expected_signal_e_per_ms(scene_.sample, laser, wavelengths_nm_, scene_.detector.material);
     cached_for_ = laser;
     cache_valid_ = true;
   }

@@ -166,7 +166,7 @@ UsbResult<void> SimWasatchDevice::on_bulk_out(std::uint8_t, std::span<const std:
 std::vector<std::uint8_t> SimWasatchDevice::render_frame() {
   LaserIllumination laser{power_locked() > 0, power_locked(), eeprom_.excitation_nm};
   if (scene_.laser) laser = scene_.laser();
-  const auto signal = expected_signal_e_per_ms(scene_.sample, laser, wavelengths_nm_);
+  const auto signal = expected_signal_e_per_ms(scene_.sample, laser, wavelengths_nm_, scene_.detector.material);
   const auto px = faults_.pixel_count_override.value_or(eeprom_.active_pixels);
   std::vector<std::uint16_t> counts(px);
   ExposureParams p;

@@ -1,5 +1,7 @@
 // open_spectrometer(URI): usb://VID:PID through libusb with the model table choosing the
 // driver, or sim:MODEL with a simulated device behind the in-process transport.
+#include <charconv>
+
 #include "ramanbench/instruments/discovery.hpp"
 #include "ramanbench/instruments/ocean_spectrometer.hpp"
 #include "ramanbench/instruments/sim_spectro_device.hpp"
@@ -7,6 +9,25 @@
 #include "ramanbench/instruments/wasatch_spectrometer.hpp"
 
 namespace ramanbench::instruments {
+namespace {
+
+// "LO:HI" in nm, 150 <= LO < HI <= 2500.
+Result<std::pair<double, double>> parse_range_nm(std::string_view text) {
+  const auto colon = text.find(':');
+  double lo = 0, hi = 0;
+  bool ok = colon != std::string_view::npos;
+  if (ok) {
+    const auto a = text.substr(0, colon), b = text.substr(colon + 1);
+    const auto r1 = std::from_chars(a.data(), a.data() + a.size(), lo);
+    const auto r2 = std::from_chars(b.data(), b.data() + b.size(), hi);
+    ok = r1.ec == std::errc{} && r1.ptr == a.data() + a.size() && r2.ec == std::errc{} && r2.ptr == b.data() + b.size() &&
+         lo >= 150 && hi <= 2500 && lo < hi;
+  }
+  if (!ok) return fail(Errc::invalid_argument, "range_nm '" + std::string(text) + "': expected LO:HI in nm, 150 <= LO < HI <= 2500");
+  return std::pair{lo, hi};
+}
+
+}  // namespace
 
 Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, const SpectrometerOpenOptions& options) {
   auto uri = parse_spectrometer_uri(text);
@@ -31,6 +52,18 @@ Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, c
     if (!spec) return tl::unexpected(spec.error());
     const LaserIllumination ill{spec->emitting, spec->power_mw, spec->wavelength_nm};
     scene.laser = [ill] { return ill; };
+  }
+  if (auto det = uri->param("detector")) {
+    if (*det == "ingaas") scene.detector = ingaas_detector();
+    else if (*det != "silicon")
+      return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': detector '" + *det + "' (silicon, ingaas)");
+  }
+  if (auto range = uri->param("range_nm")) {
+    if (uri->sim_model == "wasatch-785")
+      return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': range_nm is for the Ocean simulators");
+    auto r = parse_range_nm(*range);
+    if (!r) return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': " + r.error().message);
+    scene.range_nm = *r;
   }
   std::shared_ptr<SimSpectroClock> clock;
   if (options.virtual_time) clock = std::make_shared<ManualSimClock>();

@@ -75,9 +75,9 @@ Result<SpectrometerUri> parse_spectrometer_uri(std::string_view uri) {
     if (path.empty()) return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': missing model after sim:");
     out.sim_model = std::string(path);
     for (const auto& [k, v] : out.query)
-      if (k != "sample" && k != "laser" && k != "seed")
+      if (k != "sample" && k != "laser" && k != "seed" && k != "range_nm" && k != "detector")
         return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': unknown key '" + k +
-                                                "' (sample, laser, seed)");
+                                                "' (sample, laser, seed, range_nm, detector)");
   }
   return out;
 }

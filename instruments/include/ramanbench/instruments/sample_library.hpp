@@ -34,7 +34,12 @@ struct SampleModel {
 std::optional<SampleModel> find_sample(std::string_view name);
 std::vector<std::string> sample_names();
 
+// Silicon CCDs see 200-1100 nm; InGaAs arrays (NIRQuest-class units behind 1064 nm lasers)
+// 900-1700 nm, with more dark current and read noise.
+enum class DetectorMaterial { silicon, ingaas };
+
 struct DetectorModel {
+  DetectorMaterial material = DetectorMaterial::silicon;
   double bias_counts = 1000;         // electronic offset
   double dark_counts_per_ms = 0.8;   // at 25 degC
   double dark_doubling_c = 6.5;      // dark current doubles every this many degC
@@ -46,10 +51,16 @@ struct DetectorModel {
 
 // Silicon detector quantum efficiency, 0..1, broad maximum near 600 nm, gone past 1100 nm.
 double silicon_qe(double wavelength_nm);
+// InGaAs quantum efficiency, 0..1, flat near 0.8 from about 950 to 1600 nm.
+double ingaas_qe(double wavelength_nm);
+double detector_qe(DetectorMaterial material, double wavelength_nm);
+// The detector model of a cooled InGaAs array (dark current, read noise, gain).
+DetectorModel ingaas_detector();
 
 // Renders the expected (noise-free) photo-electrons per ms for each wavelength.
 std::vector<double> expected_signal_e_per_ms(const SampleModel& sample, const LaserIllumination& laser,
-                                             std::span<const double> wavelengths_nm);
+                                             std::span<const double> wavelengths_nm,
+                                             DetectorMaterial material = DetectorMaterial::silicon);
 
 // One raw exposure: signal x time, dark, noise, spikes, saturation. Pixels in `masked`
 // ([first, last], optically dark) see no light.

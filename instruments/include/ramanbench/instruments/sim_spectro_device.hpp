@@ -132,6 +132,9 @@ struct SimScene {
   LaserIlluminationFn laser;  // external laser; empty = the built-in one (Wasatch) or dark
   DetectorModel detector;
   double temperature_c = 25;
+  // Ocean units: the grating's range, first to last pixel (sets the EEPROM wavelength
+  // coefficients the driver reads); empty keeps the model's default Raman configuration.
+  std::optional<std::pair<double, double>> range_nm;
 };
 
 // Ocean legacy protocol (USB2000+, USB4000): bulk commands on 0x01, replies on 0x81, frames
