@@ -81,7 +81,7 @@ TEST(SimDetector, BadParametersNameThemselves) {
   o.virtual_time = true;
   auto a = open_spectrometer("sim:usb2000plus?range_nm=400:330", o);
   ASSERT_FALSE(a);
-  EXPECT_NE(a.error().message.find("range_nm '400:330'"), std::string::npos) << a.error().message;
+  EXPECT_NE(a.error().message.find("range_nm must be LO:HI"), std::string::npos) << a.error().message;
   auto b = open_spectrometer("sim:usb2000plus?detector=germanium", o);
   ASSERT_FALSE(b);
   EXPECT_NE(b.error().message.find("detector 'germanium'"), std::string::npos);

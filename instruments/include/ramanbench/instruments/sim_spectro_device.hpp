@@ -132,8 +132,8 @@ struct SimScene {
   LaserIlluminationFn laser;  // external laser; empty = the built-in one (Wasatch) or dark
   DetectorModel detector;
   double temperature_c = 25;
-  // Ocean units: the grating's range, first to last pixel (sets the EEPROM wavelength
-  // coefficients the driver reads); empty keeps the model's default Raman configuration.
+  // Ocean simulators: the grating's span instead of the model's Raman configuration (a unit
+  // set up for another excitation, e.g. 320:420 nm for 325 nm), linear over the pixels.
   std::optional<std::pair<double, double>> range_nm;
 };
 
