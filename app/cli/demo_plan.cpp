@@ -59,16 +59,22 @@ laser_warmup_ms = 300
 [[sample]]
 name = "rb-film"
 excitation_nm = [325, 735, 1100, "calibrated"]
-power_mw = 100
+# Scattering grows as the fourth power of the frequency and the detectors differ, so each
+# excitation gets the power that keeps its unit unsaturated; the report compares counts per
+# mW and second.
+power_mw = [0.5, 10, 150, 10]
 repeats = 3
+
+[processing.despike]
+threshold = 6
 
 [processing.baseline]
 method = "arpls"
-lam = 1e6
+lam = 1e5
 
 [processing.crop]
-min = 400
-max = 1800
+min = 550
+max = 1750
 
 [processing.peaks]
 prominence_rel = 0.04

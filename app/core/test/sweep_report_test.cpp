@@ -126,6 +126,7 @@ TEST(SweepReport, ClaimNotSupportedWhenLongExcitationIsWeaker) {
 TEST(SweepReport, BandOutsideADetectorIsNotDetectedThere) {
   std::mt19937_64 rng(5);
   std::vector<SweepSpectrum> v{make(532, 0, {{520, 100, 5}, {1600, 50, 20}}, 10, 1000, 5, rng, 100, 3000),
+                               make(532, 1, {{520, 100, 5}, {1600, 50, 20}}, 10, 1000, 5, rng, 100, 3000),
                                make(785, 0, {{520, 100, 5}, {1600, 50, 20}}, 10, 1000, 5, rng, 100, 1000)};
   auto res = analyse_sweep(v, {});
   ASSERT_TRUE(res) << res.error().message;
@@ -136,6 +137,22 @@ TEST(SweepReport, BandOutsideADetectorIsNotDetectedThere) {
   EXPECT_EQ(r.rows[1].bands[1].snr, 0);
   EXPECT_FALSE(r.claim.evaluated);
   EXPECT_NE(r.claim.why_not.find("325"), std::string::npos);
+}
+
+TEST(SweepReport, AOneOffPeakIsASpikeNotABand) {
+  std::mt19937_64 rng(9);
+  auto v = sweep(rng);
+  v[4].peak_shifts_cm1.push_back(640);  // one spectrum, one cosmic-ray hit
+  v[4].peak_heights.push_back(3000);
+  v[4].peak_snr.push_back(150);
+  auto res = analyse_sweep(v, {});
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->front().bands_cm1.size(), 3u);
+  SweepOptions every;
+  every.min_spectra_per_band = 1;
+  auto all = analyse_sweep(v, every);
+  ASSERT_TRUE(all);
+  EXPECT_EQ(all->front().bands_cm1.size(), 4u);
 }
 
 TEST(SweepReport, BadSpectrumNamesItself) {

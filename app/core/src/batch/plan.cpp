@@ -369,12 +369,35 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
     auto ex = read_excitations(t, ex_node, plan.calibration, source_name);
     if (!ex) return tl::unexpected(ex.error());
     s.excitations = std::move(*ex);
-    auto power = t.required_number("power_mw");
-    if (!power) return tl::unexpected(power.error());
-    if (!(*power > 0 && *power <= 10000))
-      return tl::unexpected(t.error_at("power_mw", fmt::format("{} mW out of range (0, 10000] mW", *power)));
-    s.power_mw = *power;
+    // power_mw: one number, or one per excitation (a sweep from UV to NIR spans orders of
+    // magnitude in scattering, so each wavelength gets the power that keeps it unsaturated).
+    const toml::node* power_node = nullptr;
+    if (raw_samples && i < raw_samples->size())
+      if (const auto* tt = (*raw_samples)[i].as_table()) power_node = tt->get("power_mw");
+    if (power_node == nullptr) return tl::unexpected(t.error_at("power_mw", "is required"));
     s.power_where = location(t, "power_mw", source_name);
+    std::vector<double> powers;
+    if (const auto* arr = power_node->as_array()) {
+      if (arr->size() != s.excitations.size())
+        return tl::unexpected(t.error_at("power_mw", fmt::format("has {} values for {} excitation wavelengths", arr->size(),
+                                                                 s.excitations.size())));
+      for (std::size_t k = 0; k < arr->size(); ++k) {
+        const auto v = (*arr)[k].value<double>();
+        if (!v) return tl::unexpected(t.error_at("power_mw", fmt::format("element {} must be a number (mW)", k)));
+        powers.push_back(*v);
+      }
+    } else if (const auto v = power_node->value<double>()) {
+      powers.assign(s.excitations.size(), *v);
+    } else {
+      return tl::unexpected(t.error_at("power_mw", "must be a number (mW) or an array of them, one per excitation"));
+    }
+    for (std::size_t k = 0; k < powers.size(); ++k) {
+      if (!(powers[k] > 0 && powers[k] <= 10000))
+        return tl::unexpected(t.error_at("power_mw", fmt::format("{} mW out of range (0, 10000] mW", powers[k])));
+      s.excitations[k].power_mw = powers[k];
+      s.excitations[k].power_where = s.power_where;
+    }
+    s.power_mw = powers.front();
     auto target = t.number("target_power_at_sample_mw");
     if (!target) return tl::unexpected(target.error());
     if (*target && !(**target > 0 && **target <= 10000))
@@ -425,9 +448,9 @@ Result<void> check_reachable(Plan& plan, const instruments::LaserIdentity& laser
     return fail(Errc::invalid_argument, fmt::format("{}:{}: key '{}': {}", w.file, w.line, w.key, msg));
   };
   for (auto& s : plan.samples) {
-    if (laser.max_power_mw > 0 && s.power_mw > laser.max_power_mw + 1e-9)
-      return at(s.power_where, fmt::format("{} mW above the laser's maximum {} mW ({})", s.power_mw, laser.max_power_mw, laser.model));
     for (auto& e : s.excitations) {
+      if (laser.max_power_mw > 0 && e.power_mw > laser.max_power_mw + 1e-9)
+        return at(e.power_where, fmt::format("{} mW above the laser's maximum {} mW ({})", e.power_mw, laser.max_power_mw, laser.model));
       const double want = e.requested_nm;
       if (want >= lo - 1e-9 && want <= hi + 1e-9) {
         e.wavelength_nm = want;

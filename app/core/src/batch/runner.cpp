@@ -408,7 +408,7 @@ struct Runner {
     const double power = set_power_mw > 0 && s.target_power_at_sample_mw && opt.power_at_sample_mw &&
                                  std::abs(set_wavelength_nm - ex.wavelength_nm) < 1e-9
                              ? set_power_mw  // keep the regulated set-point between repeats
-                             : s.power_mw;
+                             : ex.power_mw;
     auto changed = set_laser(ex.wavelength_nm, power);
     if (!changed) return tl::unexpected(changed.error());
     if (*changed) {

@@ -29,16 +29,21 @@ Result<void> check_spectrum(const SweepSpectrum& s) {
 
 // Greedy 1-D clustering of the detected peak positions; a band is a cluster's median.
 std::vector<double> cluster_bands(std::span<const SweepSpectrum* const> spectra, const SweepOptions& o) {
-  std::vector<double> pos;
-  for (const auto* s : spectra)
-    for (std::size_t i = 0; i < s->peak_shifts_cm1.size(); ++i)
-      if (s->peak_snr[i] >= o.detect_snr) pos.push_back(s->peak_shifts_cm1[i]);
+  std::vector<std::pair<double, std::size_t>> pos;  // position, spectrum
+  for (std::size_t k = 0; k < spectra.size(); ++k)
+    for (std::size_t i = 0; i < spectra[k]->peak_shifts_cm1.size(); ++i)
+      if (spectra[k]->peak_snr[i] >= o.detect_snr) pos.emplace_back(spectra[k]->peak_shifts_cm1[i], k);
   std::sort(pos.begin(), pos.end());
   std::vector<double> bands;
   std::size_t start = 0;
   for (std::size_t i = 1; i <= pos.size(); ++i) {
-    if (i == pos.size() || pos[i] - pos[i - 1] > o.band_tolerance_cm1) {
-      if (i > start) bands.push_back(pos[start + (i - start) / 2]);
+    if (i == pos.size() || pos[i].first - pos[i - 1].first > o.band_tolerance_cm1) {
+      std::vector<std::size_t> who;
+      for (std::size_t j = start; j < i; ++j) who.push_back(pos[j].second);
+      std::sort(who.begin(), who.end());
+      const auto distinct = std::unique(who.begin(), who.end()) - who.begin();
+      if (i > start && distinct >= std::min<std::ptrdiff_t>(o.min_spectra_per_band, static_cast<std::ptrdiff_t>(spectra.size())))
+        bands.push_back(pos[start + (i - start) / 2].first);
       start = i;
     }
   }

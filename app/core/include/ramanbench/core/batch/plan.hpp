@@ -64,14 +64,16 @@ struct Excitation {
   double requested_nm = 0;    // lambda_opt itself, or the number in the plan
   std::optional<double> lambda_sigma_nm;  // calibrated: lambda_opt's sigma
   std::string note;           // e.g. "lambda_opt 1100.0 nm not reachable, nearest 800.0 nm"
+  double power_mw = 0;        // the sample's power_mw, or its element for this excitation
   PlanLocation where;
+  PlanLocation power_where;
 };
 
 struct Sample {
   std::string name;              // file-name safe: [A-Za-z0-9._-]+
   std::string spectrometer_uri;  // optional override of the instruments' choice (e.g. ?sample=)
   std::vector<Excitation> excitations;
-  double power_mw = 0;
+  double power_mw = 0;           // the first excitation's power (power_mw may be one per excitation)
   std::optional<double> target_power_at_sample_mw;  // regulate with the power meter hook
   int repeats = 1;
   std::optional<double> integration_ms;  // overrides acquisition.integration_ms

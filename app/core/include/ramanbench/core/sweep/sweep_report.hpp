@@ -34,6 +34,7 @@ struct SweepOptions {
   double band_tolerance_cm1 = 15;  // peaks within this of a band centre belong to it
   double detect_snr = 5;           // a band counts as detected at an excitation above this SNR
   std::vector<double> bands_cm1;   // explicit bands; empty: clustered from the detected peaks
+  int min_spectra_per_band = 2;    // a clustered band must be detected in this many spectra (one-offs are spikes)
   std::optional<double> lambda_opt_nm;
   std::optional<double> lambda_opt_sigma_nm;
   std::optional<double> lambda_opt_used_nm;  // after snapping to the laser's range
