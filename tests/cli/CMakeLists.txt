@@ -37,7 +37,7 @@ cli_test(convert_bad_format 1 COMMAND convert ${_data} --to xls --out ${_out}/x.
 foreach(_fmt csv jdx json)
   cli_test(convert_to_${_fmt} 0 COMMAND convert ${_data} --to ${_fmt} --out ${_out}/ps.${_fmt} STDOUT "2002 points")
 endforeach()
-cli_test(demo 0 COMMAND demo --out ${_out}/demo STDOUT "identical")
+cli_test(demo_bad_out 1 COMMAND demo --out /proc/version/x MAX_LINES 1 STDERR "cannot create")
 
 # process: the files it writes, the reference peak count, batches, and named flag errors.
 set(_ps ${CMAKE_SOURCE_DIR}/tests/data/raman/enlighten/polystyrene.csv)

@@ -1,0 +1,77 @@
+# Runs `ramanbench demo --out OUT` into an empty folder and checks what it wrote.
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${EXE} demo --out ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "demo exited ${rc}\nstdout:\n${out}\nstderr:\n${err}")
+endif()
+foreach(f calibration/R.json calibration/shots.csv calibration/estimates.png demo_plan.toml batch/summary.csv
+          batch/journal.jsonl batch/rb-film_sweep.csv batch/rb-film_sweep.png batch/sweep_report.md)
+  if(NOT EXISTS ${OUT}/${f})
+    message(FATAL_ERROR "demo did not write ${f}\n${out}")
+  endif()
+endforeach()
+
+# lambda_opt within 3 sigma of the scenario's truth, 4 pi / k_eff(truth).
+execute_process(COMMAND python3 -c "
+import json, math, sys, tomllib
+r = json.load(open(sys.argv[1]))['lambda_opt_nm']
+k = tomllib.load(open(sys.argv[2], 'rb'))['truth']['k_eff_per_m']
+truth = 4 * math.pi / k * 1e9
+ok = abs(r['value'] - truth) <= 3 * r['sigma'] and 0 < r['sigma'] < 0.01
+print(f\"lambda_opt {r['value']:.6f} +- {r['sigma']:.2g} nm, truth {truth:.6f} nm\")
+sys.exit(0 if ok else 1)
+" ${OUT}/calibration/R.json ${SCENARIO} RESULT_VARIABLE lrc OUTPUT_VARIABLE lout ERROR_VARIABLE lerr)
+if(NOT lrc EQUAL 0)
+  message(FATAL_ERROR "calibration check failed: ${lout}${lerr}")
+endif()
+
+# summary.csv: a header and exactly the 12 planned spectra, each file present and readable.
+file(STRINGS ${OUT}/batch/summary.csv rows)
+list(LENGTH rows n)
+if(NOT n EQUAL 13)
+  message(FATAL_ERROR "summary.csv has ${n} lines, expected a header and 12 rows")
+endif()
+list(GET rows 0 header)
+string(REPLACE "," ";" cols "${header}")
+list(FIND cols file file_col)
+if(file_col LESS 0)
+  message(FATAL_ERROR "summary.csv has no 'file' column: ${header}")
+endif()
+list(REMOVE_AT rows 0)
+set(stems "")
+foreach(r IN LISTS rows)
+  string(REPLACE "," ";" cells "${r}")
+  list(GET cells ${file_col} stem)
+  list(APPEND stems ${stem})
+  foreach(ext csv jdx json peaks.csv png)
+    if(NOT EXISTS ${OUT}/batch/${stem}.${ext})
+      message(FATAL_ERROR "summary row ${stem}: ${stem}.${ext} missing")
+    endif()
+  endforeach()
+  execute_process(COMMAND ${EXE} convert ${OUT}/batch/${stem}.jdx --to json --out ${OUT}/check.json
+                  RESULT_VARIABLE crc OUTPUT_QUIET ERROR_VARIABLE cerr)
+  if(NOT crc EQUAL 0)
+    message(FATAL_ERROR "${stem}.jdx does not read back: ${cerr}")
+  endif()
+endforeach()
+list(REMOVE_DUPLICATES stems)
+list(LENGTH stems distinct)
+if(NOT distinct EQUAL 12)
+  message(FATAL_ERROR "summary.csv lists ${distinct} distinct spectra, expected 12")
+endif()
+foreach(ex 325.00 735.00 1100.00 780.24)
+  if(NOT stems MATCHES "rb-film_ex${ex}nm_r001;rb-film_ex${ex}nm_r002;rb-film_ex${ex}nm_r003")
+    message(FATAL_ERROR "the ${ex} nm spectra are not all there: ${stems}")
+  endif()
+endforeach()
+
+# The sweep report covers every excitation and names the best one; the table is printed.
+file(READ ${OUT}/batch/rb-film_sweep.csv sweep)
+foreach(ex 325 735 1100 780.24)
+  if(NOT sweep MATCHES "\n${ex}[0-9.]*,3,")
+    message(FATAL_ERROR "rb-film_sweep.csv has no ${ex} nm rows:\n${sweep}")
+  endif()
+endforeach()
+if(NOT out MATCHES "<- best SNR" OR NOT out MATCHES "Paper's claim" OR NOT out MATCHES "demo finished in")
+  message(FATAL_ERROR "the demo's summary table is incomplete:\n${out}")
+endif()
