@@ -54,19 +54,54 @@ LineSeries mean_series(std::span<const SweepSpectrum> spectra, const SweepResult
   return s;
 }
 
+std::pair<double, double> padded(const SweepResult& r) {
+  const double lo = r.rows.front().excitation_nm, hi = r.rows.back().excitation_nm;
+  const double pad = std::max(0.06 * (hi - lo), 10.0);
+  return {lo - pad, hi + pad};
+}
+
 std::vector<Chart> charts_of(const SweepResult& r, std::span<const SweepSpectrum> spectra) {
+  // Shapes: each excitation's mean spectrum over its strongest point, stacked, so the bands
+  // that appear only at some excitations stand out whatever the absolute intensity.
   Chart spec;
-  spec.title = fmt::format("{}: mean corrected spectra per excitation", r.sample);
+  spec.title = fmt::format("{}: spectra per excitation (normalised, stacked)", r.sample);
   spec.x_label = "Raman shift (cm^-1)";
-  spec.y_label = "counts per mW s";
-  for (std::size_t i = 0; i < r.rows.size(); ++i)
-    spec.series.push_back(mean_series(spectra, r, r.rows[i].excitation_nm, k_palette[i % k_palette.size()]));
+  spec.y_label = "intensity / max + offset";
+  for (std::size_t i = 0; i < r.rows.size(); ++i) {
+    LineSeries s = mean_series(spectra, r, r.rows[i].excitation_nm, k_palette[i % k_palette.size()]);
+    double peak = 0;
+    for (double y : s.y) peak = std::max(peak, y);
+    for (double& y : s.y) y = (peak > 0 ? y / peak : y) + 1.2 * static_cast<double>(i);
+    spec.series.push_back(std::move(s));
+  }
   for (double b : r.bands_cm1) spec.vlines.push_back({b, fmt::format("{:.0f}", b), k_palette[6]});
+
+  // Absolute: band rate per mW s against excitation (log scale; undetected points left out).
+  Chart rate;
+  rate.title = fmt::format("{}: band intensity against excitation", r.sample);
+  rate.x_label = "excitation wavelength (nm)";
+  rate.y_label = "counts per mW s (log)";
+  rate.log_y = true;
+  rate.x_range = padded(r);
+  for (std::size_t b = 0; b < r.bands_cm1.size(); ++b) {
+    LineSeries s;
+    s.label = fmt::format("{:.0f} cm-1", r.bands_cm1[b]);
+    s.color = k_palette[b % k_palette.size()];
+    s.thickness_px = 2;
+    for (const auto& row : r.rows)
+      if (row.bands[b].detected && row.bands[b].rate_counts_per_mw_s > 0) {
+        s.x.push_back(row.excitation_nm);
+        s.y.push_back(row.bands[b].rate_counts_per_mw_s);
+        rate.marks.push_back({row.excitation_nm, row.bands[b].rate_counts_per_mw_s, "", s.color});
+      }
+    if (!s.x.empty()) rate.series.push_back(std::move(s));
+  }
 
   Chart snr;
   snr.title = fmt::format("{}: band SNR against excitation", r.sample);
   snr.x_label = "excitation wavelength (nm)";
   snr.y_label = "SNR (peak / noise sigma)";
+  snr.x_range = padded(r);
   for (std::size_t b = 0; b < r.bands_cm1.size(); ++b) {
     LineSeries s;
     s.label = fmt::format("{:.0f} cm-1", r.bands_cm1[b]);
@@ -82,18 +117,17 @@ std::vector<Chart> charts_of(const SweepResult& r, std::span<const SweepSpectrum
     snr.marks.push_back({row.excitation_nm, row.best_snr, fmt::format("{:.0f}", row.best_snr), k_palette[7]});
   snr.vlines.push_back({r.best_excitation_nm, fmt::format("best {:g} nm", r.best_excitation_nm), k_palette[2]});
   if (r.lambda_opt_used_nm) snr.vlines.push_back({*r.lambda_opt_used_nm, "lambda_opt", k_palette[1]});
-  if (r.rows.size() == 1) {
-    const double ex = r.rows.front().excitation_nm;
-    snr.x_range = std::pair{ex - 10, ex + 10};
-  }
-  return {spec, snr};
+  std::vector<Chart> out{spec};
+  if (!rate.series.empty()) out.push_back(std::move(rate));
+  out.push_back(std::move(snr));
+  return out;
 }
 
 std::string claim_text(const ClaimCheck& c) {
   if (!c.evaluated) return fmt::format("Paper's claim (1100 nm gives ~20 % more Raman intensity than 325 or 735 nm): "
                                        "not evaluated, {}.", c.why_not);
   return fmt::format("Paper's claim (1100 nm gives ~20 % more Raman intensity than 325 or 735 nm), measured on the "
-                     "{:.0f} cm-1 band per mW s: {:+.1f} % against 325 nm, {:+.1f} % against 735 nm (1 sigma {:.1f} %): {}.",
+                     "{:.0f} cm-1 band per mW s: {:+.1f} % against 325 nm, {:+.1f} % against 735 nm (1 sigma {:.2g} %): {}.",
                      c.band_cm1, c.gain_vs_325_percent, c.gain_vs_735_percent, c.uncertainty_percent,
                      c.supported ? "supported" : "not supported by this measurement");
 }
@@ -133,7 +167,8 @@ Result<std::vector<fs::path>> write_sweep_report(const fs::path& dir, std::span<
     written.push_back(csv);
     if (!r.rows.empty() && !r.bands_cm1.empty()) {
       const fs::path png = dir / (stem + ".png");
-      if (auto w = write_chart_grid_png(png, charts_of(r, spectra), 2, 800, 480); !w) return tl::unexpected(w.error());
+      const auto charts = charts_of(r, spectra);
+      if (auto w = write_chart_grid_png(png, charts, static_cast<int>(charts.size()), 700, 480); !w) return tl::unexpected(w.error());
       written.push_back(png);
       md += fmt::format("\n## {}\n\n![{}]({}.png)\n", r.sample, r.sample, stem);
     } else {
