@@ -140,7 +140,7 @@ std::vector<std::uint8_t> SimOceanDevice::render_frame(double integration_ms) {
   const LaserIllumination laser = scene_.laser ? scene_.laser() : LaserIllumination{};
   if (!cache_valid_ || laser.emitting != cached_for_.emitting || laser.power_mw != cached_for_.power_mw ||
       laser.wavelength_nm != cached_for_.wavelength_nm) {
-    signal_cache_ = expected_signal_e_per_ms(scene_.sample, laser, wavelengths_nm_);
+    signal_cache_ = expected_signal_e_per_ms(scene_.sample, laser, wavelengths_nm_, scene_.detector.material);
     cached_for_ = laser;
     cache_valid_ = true;
   }

@@ -70,6 +70,11 @@ Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, c
     const LaserIllumination ill{spec->emitting, spec->power_mw, spec->wavelength_nm};
     scene.laser = [ill] { return ill; };
   }
+  if (auto det = uri->param("detector")) {
+    if (*det == "ingaas") scene.detector = ingaas_detector();
+    else if (*det != "silicon")
+      return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': detector '" + *det + "' (silicon, ingaas)");
+  }
   if (auto r = uri->param("range_nm")) {
     double lo = 0, hi = 0;
     char tail = 0;
