@@ -1,4 +1,5 @@
-// `ramanbench gui [--sim] [--frames N --screenshot FILE.png]`: the operator GUI.
+// `ramanbench gui [--sim] [--laser URI] [--spectrometer URI] [--frames N --screenshot FILE.png]`:
+// the operator GUI over the real device workers.
 #include <memory>
 
 #include "cli/commands.hpp"
@@ -11,9 +12,13 @@ void add_gui_command(CLI::App& root, CommandRun& run) {
   auto screenshot = std::make_shared<std::string>();
   auto settings = std::make_shared<std::string>();
   CLI::App* cmd = root.add_subcommand("gui", "The operator GUI (Dear ImGui + GLFW + OpenGL 3.3)");
-  cmd->add_flag("--sim", opts->sim, "Start with the simulated bench (spectrometer + laser) connected");
+  cmd->add_flag("--sim", opts->sim,
+                "Connect the simulated laser (sim:laser) and spectrometer (sim:wasatch-785?sample=polystyrene), live");
   cmd->add_flag("--sim-emission", opts->sim_emission,
-                "Simulation only: start the simulated laser armed and emitting (for screenshots)");
+                "Simulation only: arm the simulated laser and switch emission on once it is ARMED (screenshots)");
+  cmd->add_option("--laser", opts->laser_uri, "Laser to connect at start (sim:laser, modbus-tcp://HOST:PORT, ...)");
+  cmd->add_option("--spectrometer", opts->spectrometer_uri,
+                  "Spectrometer to connect at start (usb://VID:PID, sim:wasatch-785?sample=polystyrene, ...)");
   cmd->add_option("--frames", opts->frames, "Render N frames, then exit")->check(CLI::PositiveNumber);
   cmd->add_option("--screenshot", *screenshot, "With --frames: write the last frame as PNG");
   cmd->add_option("--settings", *settings, "Operator settings file (default $XDG_CONFIG_HOME/ramanbench/gui.json)");

@@ -7,3 +7,5 @@ ramanbench_module(core
 if(TARGET ramanbench_instruments)
   target_link_libraries(ramanbench_core PUBLIC ramanbench::instruments)
 endif()
+# The GUI's DeviceBench runs the calibration engine (SIL + cascaded EKF) in the background.
+target_link_libraries(ramanbench_core PUBLIC ramanbench::calibration)

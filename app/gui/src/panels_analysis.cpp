@@ -12,8 +12,9 @@ void processing_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   changed |= ImGui::Checkbox("Baseline", &p.baseline);
   track("proc/baseline");
   ImGui::SetNextItemWidth(180);
-  ImGui::SliderInt("Half window (px)", &p.baseline_half_window, 5, 200);
-  track("proc/half_window");
+  float lam = static_cast<float>(p.baseline_lambda_log10);
+  if (ImGui::SliderFloat("log10 lambda", &lam, 2.0f, 9.0f, "%.1f")) p.baseline_lambda_log10 = static_cast<double>(lam);
+  track("proc/lambda");
   changed |= ImGui::IsItemDeactivatedAfterEdit();
   ImGui::SetNextItemWidth(180);
   ImGui::SliderInt("Max iterations", &p.baseline_max_iterations, 1, 500);

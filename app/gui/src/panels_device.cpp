@@ -6,28 +6,51 @@
 
 namespace ramanbench::gui::detail {
 
+namespace {
+
+void connection_line(const char* what, core::Connection c, const std::string& uri, const std::string& model) {
+  static constexpr const char* names[] = {"disconnected", "connecting", "connected", "FAILED"};
+  const ImVec4 colour = c == core::Connection::connected ? k_green : c == core::Connection::failed ? k_red : k_grey;
+  ImGui::Text("%s", what);
+  ImGui::SameLine();
+  ImGui::TextColored(colour, "%s", names[static_cast<int>(c)]);
+  if (!uri.empty()) {
+    ImGui::SameLine();
+    ImGui::Text("%s  %s", uri.c_str(), model.c_str());
+  }
+}
+
+}  // namespace
+
+// One URI field for both instruments (the bench tells a laser URI from a spectrometer URI),
+// the discovery list with a Connect button per entry, and each instrument's state.
 void instruments_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   const auto& d = in.device;
   ImGui::SetNextItemWidth(-90);
   const bool enter = input_text("##uri", s.uri, "instruments/uri");
   ImGui::SameLine();
-  const bool connected = d.connection == core::Connection::connected;
-  if (connected) {
-    if (button("Disconnect", "instruments/disconnect")) out.emplace_back(core::cmd::Disconnect{});
-  } else if (button("Connect", "instruments/connect") || enter) {
-    out.emplace_back(core::cmd::Connect{s.uri});
-  }
-  static constexpr const char* names[] = {"disconnected", "connecting", "connected", "FAILED"};
-  const ImVec4 colour = connected ? k_green : d.connection == core::Connection::failed ? k_red : k_grey;
-  ImGui::TextColored(colour, "%s", names[static_cast<int>(d.connection)]);
-  if (!d.uri.empty()) {
-    ImGui::SameLine();
-    ImGui::TextUnformatted(d.uri.c_str());
-  }
-  ImGui::Text("Spectrometer: %s  (serial %s)", d.spectrometer.model.c_str(), d.spectrometer.serial.c_str());
+  if (button("Connect", "instruments/connect") || enter) out.emplace_back(core::cmd::Connect{s.uri});
+  connection_line("Laser:       ", d.laser.connection, d.laser.uri, d.laser.model);
+  connection_line("Spectrometer:", d.spectrometer.connection, d.spectrometer.uri, d.spectrometer.model);
+  if (d.connection == core::Connection::connected && button("Disconnect all", "instruments/disconnect"))
+    out.emplace_back(core::cmd::Disconnect{});
   ImGui::Text("Detector %.1f °C   last contact %.1f s ago", d.spectrometer.detector_temperature_c,
               std::max(0.0, in.now_s - d.last_contact_s));
   if (!d.error.empty()) ImGui::TextColored(k_red, "Error: %s", d.error.c_str());
+  if (button("Refresh list", "instruments/refresh")) out.emplace_back(core::cmd::RefreshInstruments{});
+  for (std::size_t i = 0; i < in.instruments.size(); ++i) {
+    const auto& e = in.instruments[i];
+    ImGui::PushID(static_cast<int>(i));
+    const std::string id = fmt::format("instruments/entry_{}", i);
+    if (button("Connect", id.c_str())) {
+      s.uri = e.uri;
+      out.emplace_back(core::cmd::Connect{e.uri});
+    }
+    ImGui::SameLine();
+    ImGui::TextColored(k_grey, "%s", e.uri.c_str());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: %s %s", e.kind.c_str(), e.name.c_str(), e.detail.c_str());
+    ImGui::PopID();
+  }
 }
 
 void laser_panel(UiState& s, const core::UiInputs& in, Commands& out) {
@@ -48,8 +71,10 @@ void laser_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   ImGui::SliderFloat("Power (mW)", &s.power_mw, 0.0f, static_cast<float>(l.max_power_mw), "%.1f");
   track("laser/power");
   if (ImGui::IsItemDeactivatedAfterEdit()) out.emplace_back(core::cmd::SetPower{static_cast<double>(s.power_mw)});
-  ImGui::Text("Actual: %.1f mW at %.3f nm   diode %.1f °C  case %.1f °C", l.actual_power_mw, l.actual_wavelength_nm,
-              l.diode_temperature_c, l.case_temperature_c);
+  ImGui::Text("Actual: %.1f mW at %.3f nm   diode %.1f °C  TEC %.1f °C", l.actual_power_mw, l.actual_wavelength_nm,
+              l.diode_temperature_c, l.tec_temperature_c);
+  if (!l.has_watchdog && l.connection == core::Connection::connected)
+    ImGui::TextColored(k_amber, "No device watchdog: only the host lease switches it off");
 
   if (!l.operator_armed) {
     if (button("Arm", "laser/arm", v.can_arm, v.arm_reason.c_str())) out.emplace_back(core::cmd::Arm{});
@@ -67,7 +92,7 @@ void laser_panel(UiState& s, const core::UiInputs& in, Commands& out) {
 
 void acquisition_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   const auto& sp = in.device.spectrometer;
-  const bool connected = in.device.connection == core::Connection::connected;
+  const bool connected = sp.connection == core::Connection::connected;
   ImGui::SetNextItemWidth(200);
   ImGui::SliderFloat("Integration (ms)", &s.integration_ms, 1.0f, 60000.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
   track("acq/integration");

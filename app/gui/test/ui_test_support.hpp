@@ -31,8 +31,11 @@ inline core::SpectrumSnapshot make_spectrum(std::uint64_t seq, double peak_at_px
 inline core::StatusSnapshot connected_status() {
   core::StatusSnapshot st;
   st.device.connection = core::Connection::connected;
-  st.device.uri = "sim:bench";
+  st.device.uri = "sim:laser, sim:wasatch-785";
+  st.device.laser.connection = core::Connection::connected;
+  st.device.laser.state = core::LaserState::off;
   st.device.laser.interlock = core::InterlockState::closed;
+  st.device.spectrometer.connection = core::Connection::connected;
   return st;
 }
 

@@ -10,7 +10,7 @@
 #include <thread>
 #include <time.h>
 
-#include "ramanbench/core/sim_bench.hpp"
+#include "ramanbench/core/bench/device_bench.hpp"
 #include "ramanbench/platform/settings.hpp"
 #include "ramanbench/platform/window.hpp"
 
@@ -39,15 +39,26 @@ int run_gui(const GuiOptions& o) {
   if (auto r = load_settings(settings_path, state); !r)
     fmt::print(stderr, "ramanbench gui: warning: {} (defaults used)\n", r.error().message);
 
-  core::SimBenchOptions sim;
-  sim.connected = o.sim;
-  sim.live = o.sim;
-  sim.start_emitting = o.sim && o.sim_emission;
-  sim.integration_ms = std::clamp(static_cast<double>(state.integration_ms), 1.0, 60000.0);
-  sim.accumulations = std::max(state.accumulations, 1);
-  sim.notify = post_empty_event;  // wake the frame loop from the worker thread
-  core::SimulatedBench bench(sim);
-  bench.submit(core::cmd::SetProcessing{state.processing});
+  const std::filesystem::path assets = RAMANBENCH_ASSETS_DIR;
+  core::bench::DeviceBenchOptions bo;
+  bo.laser_uri = !o.laser_uri.empty() ? o.laser_uri : o.sim ? "sim:laser" : "";
+  bo.spectrometer_uri = !o.spectrometer_uri.empty() ? o.spectrometer_uri
+                        : o.sim                     ? "sim:wasatch-785?sample=polystyrene"
+                                                    : "";
+  bo.profile_dir = assets / "devices";
+  bo.integration_ms = std::clamp(static_cast<double>(state.integration_ms), 1.0, 60000.0);
+  bo.accumulations = std::max(state.accumulations, 1);
+  bo.processing = state.processing;
+  bo.reference_bands = core::bench::polystyrene_bands(assets / "calibration" / "reference_standards.json");
+  bo.notify = post_empty_event;  // wake the frame loop from the worker threads
+  core::bench::DeviceBench bench(bo);
+  if (!bo.spectrometer_uri.empty() && o.sim) bench.submit(core::cmd::SetLive{true});
+  // --sim-emission: power, arm, and emission once the laser reports ARMED (never before).
+  bool emission_sent = !o.sim_emission;
+  if (o.sim_emission) {
+    bench.submit(core::cmd::SetPower{static_cast<double>(state.power_mw)});
+    bench.submit(core::cmd::Arm{});
+  }
 
   const auto t0 = Clock::now();
   auto last = t0;
@@ -66,9 +77,15 @@ int run_gui(const GuiOptions& o) {
       w.wait_events(1.0 / 60.0);
     }
     const auto start = Clock::now();
+    bench.renew_lease();  // the laser stays on only while frames keep coming
     w.update_content_scale();
     const auto spectrum = bench.latest_spectrum();  // copied once; the frame uses this snapshot
     const auto status = bench.latest_status();
+    if (!emission_sent && status && status->device.laser.operator_armed &&
+        status->device.laser.state == core::LaserState::armed) {
+      bench.submit(core::cmd::SetEmission{true});
+      emission_sent = true;
+    }
     auto in = core::make_ui_inputs(spectrum.get(), status.get(), std::chrono::duration<double>(start - t0).count());
     const double dt = std::chrono::duration<double>(start - last).count();
     last = start;

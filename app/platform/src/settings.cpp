@@ -60,7 +60,7 @@ Result<void> load_settings(const std::filesystem::path& path, gui::UiState& s) {
   if (j.contains("processing") && j["processing"].is_object()) {
     const json& p = j["processing"];
     get(p, "baseline", s.processing.baseline);
-    get(p, "baseline_half_window", s.processing.baseline_half_window);
+    get(p, "baseline_lambda_log10", s.processing.baseline_lambda_log10);
     get(p, "baseline_max_iterations", s.processing.baseline_max_iterations);
     get(p, "baseline_tolerance", s.processing.baseline_tolerance);
     get(p, "peaks", s.processing.peaks);
@@ -90,7 +90,7 @@ Result<void> save_settings(const std::filesystem::path& path, const gui::UiState
                   {"plan_path", s.plan_path},
                   {"processing",
                    {{"baseline", p.baseline},
-                    {"baseline_half_window", p.baseline_half_window},
+                    {"baseline_lambda_log10", p.baseline_lambda_log10},
                     {"baseline_max_iterations", p.baseline_max_iterations},
                     {"baseline_tolerance", p.baseline_tolerance},
                     {"peaks", p.peaks},

@@ -19,7 +19,7 @@ TEST(Settings, RoundTrip) {
   a.accumulations = 4;
   a.display_unit = ramanbench::spectra::XUnit::wavelength_nm;
   a.show_dark = true;
-  a.processing.baseline_half_window = 77;
+  a.processing.baseline_lambda_log10 = 6.5;
   a.processing.peak_threshold_sigma = 12.5;
   a.plan_path = "/tmp/plan.toml";
   const auto path = dir / "sub" / "gui.json";

@@ -1,7 +1,7 @@
 // The seam between the operator GUI and the device side (gui.md §4.1, §6): the snapshots a
 // device worker publishes, the per-frame UiInputs the GUI draws from, and the UiCommand
 // intents the GUI returns. Nothing here touches a device, a clock or ImGui, so the core's
-// real workers can adopt these types unchanged.
+// device workers (core/bench) publish and take exactly these types.
 #pragma once
 
 #include <cstdint>
@@ -21,11 +21,14 @@ namespace ramanbench::core {
 // ---- device status -------------------------------------------------------------------------
 
 enum class Connection { disconnected, connecting, connected, failed };
-enum class LaserState { off, armed, warmup, emitting, fault };
+enum class LaserState { off, armed, warmup, emitting, fault, unknown };  // unknown: not read yet or unreadable
 enum class InterlockState { closed, open, not_readable };  // never assumed closed
 
 struct LaserStatus {
-  LaserState state = LaserState::off;
+  Connection connection = Connection::disconnected;
+  std::string uri;
+  std::string model;
+  LaserState state = LaserState::unknown;
   InterlockState interlock = InterlockState::not_readable;
   bool operator_armed = false;   // the operator's arm request as the worker holds it
   bool enable_pending = false;   // emission requested, not yet confirmed by the laser
@@ -39,10 +42,13 @@ struct LaserStatus {
   double min_wavelength_nm = 770;
   double max_wavelength_nm = 800;
   double diode_temperature_c = 25;
-  double case_temperature_c = 25;
+  double tec_temperature_c = 25;
+  bool has_watchdog = false;     // false: only the host-side lease protects against a hung host
 };
 
 struct SpectrometerStatus {
+  Connection connection = Connection::disconnected;
+  std::string uri;
   std::string model;
   std::string serial;
   double integration_ms = 100;
@@ -55,8 +61,8 @@ struct SpectrometerStatus {
 };
 
 struct DeviceStatus {
-  Connection connection = Connection::disconnected;
-  std::string uri;
+  Connection connection = Connection::disconnected;  // connected while either instrument is
+  std::string uri;                                   // the instruments' URIs, for the status line
   std::string error;             // last error as one line, empty when none
   LaserStatus laser;
   SpectrometerStatus spectrometer;
@@ -78,11 +84,11 @@ struct BandMarker {
 
 struct ProcessingSettings {
   bool baseline = true;
-  int baseline_half_window = 40;   // pixels
+  double baseline_lambda_log10 = 5;  // arPLS smoothness lambda = 10^this
   int baseline_max_iterations = 60;
-  double baseline_tolerance = 1e-3;  // relative mean change that counts as converged
+  double baseline_tolerance = 1e-3;  // arPLS weight change that counts as converged
   bool peaks = true;
-  double peak_threshold_sigma = 8;   // peak height over the noise estimate
+  double peak_threshold_sigma = 8;   // peak height over the noise of the corrected signal (SNR)
   int peak_min_separation_px = 6;
   bool operator==(const ProcessingSettings&) const = default;
 };
@@ -141,6 +147,14 @@ struct BatchStatus {
   std::string error;
 };
 
+// One line of the Instruments panel's list: a device found by discovery or a simulator.
+struct InstrumentEntry {
+  std::string kind;    // "usb-spectrometer", "serial", "configured", "simulator"
+  std::string uri;     // what Connect takes
+  std::string name;
+  std::string detail;
+};
+
 enum class LogLevel { info, warning, error };
 
 struct LogLine {
@@ -157,6 +171,7 @@ struct StatusSnapshot {
   BatchStatus batch;
   std::vector<LogLine> log;              // the most recent lines, oldest first
   std::vector<BandMarker> reference_bands;
+  std::vector<InstrumentEntry> instruments;  // from the last discovery
   std::uint64_t spectra_published = 0;
 };
 
@@ -194,6 +209,7 @@ struct UiInputs {
   const BatchStatus* batch = nullptr;
   std::span<const LogLine> log;
   std::span<const BandMarker> reference_bands;
+  std::span<const InstrumentEntry> instruments;
   double now_s = 0;              // the frame loop's clock; the UI reads no clock itself
   double display_rate_hz = 0;    // frames per second the frame loop achieved
 };
@@ -219,6 +235,7 @@ inline UiInputs make_ui_inputs(const SpectrumSnapshot* s, const StatusSnapshot* 
     in.batch = &st->batch;
     in.log = st->log;
     in.reference_bands = st->reference_bands;
+    in.instruments = st->instruments;
   }
   return in;
 }
@@ -253,6 +270,7 @@ struct ValidatePlan { bool operator==(const ValidatePlan&) const = default; };
 struct RunPlan { bool operator==(const RunPlan&) const = default; };
 struct CancelPlan { bool operator==(const CancelPlan&) const = default; };
 struct OpenResults { std::string dir; bool operator==(const OpenResults&) const = default; };
+struct RefreshInstruments { bool operator==(const RefreshInstruments&) const = default; };
 }  // namespace cmd
 
 using UiCommand =
@@ -260,7 +278,7 @@ using UiCommand =
                  cmd::SetEmission, cmd::Stop, cmd::SetIntegration, cmd::SetAccumulations, cmd::SetDarkSubtraction,
                  cmd::TakeDark, cmd::AcquireSingle, cmd::SetLive, cmd::Save, cmd::SetProcessing,
                  cmd::StartCalibration, cmd::CancelCalibration, cmd::ApplyLambdaOpt, cmd::LoadPlan,
-                 cmd::ValidatePlan, cmd::RunPlan, cmd::CancelPlan, cmd::OpenResults>;
+                 cmd::ValidatePlan, cmd::RunPlan, cmd::CancelPlan, cmd::OpenResults, cmd::RefreshInstruments>;
 
 template <class C>
 bool holds(const UiCommand& c) {
@@ -301,19 +319,22 @@ inline std::string_view command_name(const UiCommand& c) {
       "Connect",        "Disconnect",   "Arm",          "Disarm",        "SetPower",         "SetWavelength",
       "SetEmission",    "Stop",         "SetIntegration", "SetAccumulations", "SetDarkSubtraction", "TakeDark",
       "AcquireSingle",  "SetLive",      "Save",         "SetProcessing", "StartCalibration", "CancelCalibration",
-      "ApplyLambdaOpt", "LoadPlan",     "ValidatePlan", "RunPlan",       "CancelPlan",       "OpenResults"};
+      "ApplyLambdaOpt", "LoadPlan",     "ValidatePlan", "RunPlan",       "CancelPlan",       "OpenResults",
+      "RefreshInstruments"};
   static_assert(std::size(names) == std::variant_size_v<UiCommand>);
   return names[c.index()];
 }
 
 // What a device side offers the frame loop: commands in (try-push, never waits), snapshots
-// out. SimulatedBench implements it now; the real device workers will later.
+// out, and the lease the frame loop renews every frame (DeviceBench: the laser goes off when
+// the frame loop stops renewing it).
 class BenchPort {
  public:
   virtual ~BenchPort() = default;
   virtual PushResult submit(UiCommand command) = 0;
   [[nodiscard]] virtual std::shared_ptr<const SpectrumSnapshot> latest_spectrum() const = 0;
   [[nodiscard]] virtual std::shared_ptr<const StatusSnapshot> latest_status() const = 0;
+  virtual void renew_lease() = 0;  // cheap (an atomic store); call once per frame
 };
 
 }  // namespace ramanbench::core

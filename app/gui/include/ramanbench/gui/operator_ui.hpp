@@ -28,15 +28,15 @@ struct UiState {
   bool show_raw = true, show_dark = false, show_baseline = true, show_corrected = true;
   bool show_bands = true, show_peaks = true;
   // Edit fields (what the operator is typing; commands carry them when an edit finishes).
-  std::string uri = "sim:bench";
+  std::string uri = "sim:wasatch-785?sample=polystyrene";
   float power_mw = 100;
   double wavelength_nm = 785;
   float integration_ms = 10;
   int accumulations = 1;
   std::string save_path = "spectrum.csv";
   core::ProcessingSettings processing;
-  std::string trajectory_path = "assets/scenarios/trajectory.csv";
-  std::string scenario_path = "assets/scenarios/scenario.toml";
+  std::string trajectory_path = "assets/trajectories/drive0708_0-300s.csv";
+  std::string scenario_path = "assets/scenarios/butterfly_drive0708.toml";
   std::string plan_path = "assets/plans/example.toml";
   float left_panel_width = 420;
   // Derived each frame.

@@ -1,4 +1,4 @@
-// `ramanbench gui`: the frame loop over a BenchPort (SimulatedBench for now).
+// `ramanbench gui`: the frame loop over the DeviceBench (the real device workers).
 #pragma once
 
 #include <filesystem>
@@ -7,8 +7,10 @@
 namespace ramanbench::platform {
 
 struct GuiOptions {
-  bool sim = false;                   // start with the simulated bench connected
-  bool sim_emission = false;          // simulation only: start armed and emitting (screenshots)
+  bool sim = false;                   // connect sim:laser and sim:wasatch-785?sample=polystyrene, live
+  bool sim_emission = false;          // simulation only: arm and switch emission on at start (screenshots)
+  std::string laser_uri;              // connect at start (overrides --sim's laser)
+  std::string spectrometer_uri;       // connect at start (overrides --sim's spectrometer)
   int frames = 0;                     // > 0: render this many frames, then exit
   std::filesystem::path screenshot;   // with frames: PNG of the last frame
   std::filesystem::path settings;     // empty: default_settings_path()

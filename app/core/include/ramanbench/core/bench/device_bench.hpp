@@ -1,0 +1,71 @@
+// DeviceBench: the operator GUI's BenchPort over the real instrument interfaces. A laser
+// (LaserControl -> LaserWorker -> LaserSource from open_laser) and a spectrometer
+// (SpectrometerWorker -> Spectrometer from open_spectrometer, coupled to that laser so a
+// simulated sample shows Raman only while the laser emits), the calibration engine and the
+// batch runner, each on its own thread. submit() only routes and try-pushes: safety commands
+// go to the laser first and also cut a running acquisition short.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "ramanbench/core/bench/batch_service.hpp"
+#include "ramanbench/core/bench/calibration_service.hpp"
+#include "ramanbench/core/bench/laser_control.hpp"
+#include "ramanbench/core/bench/spectrometer_worker.hpp"
+#include "ramanbench/core/bench/status_board.hpp"
+
+namespace ramanbench::core::bench {
+
+enum class DeviceKind { laser, spectrometer };
+// Which instrument a URI opens: sim:laser and modbus-* are lasers, usb:// and other sim:
+// models spectrometers.
+DeviceKind device_kind(std::string_view uri);
+
+struct DeviceBenchOptions {
+  std::string laser_uri, spectrometer_uri;  // connected at start when not empty
+  std::filesystem::path profile_dir;        // laser profiles (assets/devices)
+  LaserOpener open_laser;                   // default: instruments::open_laser
+  SpectrometerOpener open_spectrometer;     // default: instruments::open_spectrometer, coupled to the laser
+  LaserWorkerOptions laser_worker;
+  double integration_ms = 100;
+  int accumulations = 1;
+  ProcessingSettings processing;
+  std::vector<BandMarker> reference_bands;  // drawn on the plot (e.g. polystyrene)
+  std::function<void()> notify;             // after each publish, from worker threads
+};
+
+class DeviceBench final : public BenchPort {
+ public:
+  explicit DeviceBench(DeviceBenchOptions options);
+  ~DeviceBench() override;  // laser off first, then every thread joined
+
+  PushResult submit(UiCommand command) override;
+  [[nodiscard]] std::shared_ptr<const SpectrumSnapshot> latest_spectrum() const override;
+  [[nodiscard]] std::shared_ptr<const StatusSnapshot> latest_status() const override;
+  void renew_lease() override { laser_.renew_lease(); }
+
+  [[nodiscard]] std::uint64_t spectra_published() const { return spectrometer_.published(); }
+  [[nodiscard]] std::vector<UiCommand> pending_laser_commands() const { return laser_.pending(); }
+  [[nodiscard]] std::vector<UiCommand> pending_spectrometer_commands() const { return spectrometer_.pending(); }
+
+ private:
+  void run_control(std::stop_token stop);
+
+  DeviceBenchOptions options_;
+  StatusBoard board_;
+  LaserControl laser_;
+  SpectrometerWorker spectrometer_;
+  CalibrationService calibration_;
+  std::unique_ptr<BatchService> batch_;
+  UiCommandQueue control_;  // discovery, calibration, batch
+  std::jthread control_thread_;
+};
+
+// The polystyrene bands of the reference-standards file, labelled "PS <shift>", for the plot.
+std::vector<BandMarker> polystyrene_bands(const std::filesystem::path& reference_standards_json);
+
+}  // namespace ramanbench::core::bench

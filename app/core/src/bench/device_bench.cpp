@@ -1,0 +1,188 @@
+// DeviceBench: construction (openers, coupling), command routing, the control thread
+// (discovery, calibration, batch) and the reference bands.
+#include "ramanbench/core/bench/device_bench.hpp"
+
+#include <fmt/core.h>
+
+#include "ramanbench/instruments/discovery.hpp"
+#include "ramanbench/instruments/laser_factory.hpp"
+#include "ramanbench/spectra/reference_standards.hpp"
+
+namespace ramanbench::core::bench {
+namespace {
+
+using namespace std::chrono_literals;
+
+bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
+
+bool is_laser_command(const UiCommand& c) {
+  return holds<cmd::Arm>(c) || holds<cmd::Disarm>(c) || holds<cmd::SetPower>(c) || holds<cmd::SetWavelength>(c) ||
+         holds<cmd::SetEmission>(c) || holds<cmd::ApplyLambdaOpt>(c);
+}
+
+bool is_spectrometer_command(const UiCommand& c) {
+  return holds<cmd::SetIntegration>(c) || holds<cmd::SetAccumulations>(c) || holds<cmd::SetDarkSubtraction>(c) ||
+         holds<cmd::TakeDark>(c) || holds<cmd::AcquireSingle>(c) || holds<cmd::SetLive>(c) || holds<cmd::Save>(c) ||
+         holds<cmd::SetProcessing>(c);
+}
+
+// The simulators anyone can connect to, listed with what discovery finds.
+std::vector<InstrumentEntry> simulators() {
+  return {{"simulator", "sim:laser", "RBL-1 laser (simulated, Modbus register model)", "770..800 nm, 500 mW"},
+          {"simulator", "sim:wasatch-785?sample=polystyrene", "Wasatch WP-785 (simulated)", "polystyrene sample"},
+          {"simulator", "sim:usb4000?sample=cyclohexane", "Ocean USB4000 (simulated)", "cyclohexane sample"},
+          {"simulator", "sim:usb2000plus?sample=polystyrene", "Ocean USB2000+ (simulated)", "polystyrene sample"}};
+}
+
+std::vector<InstrumentEntry> discover(const std::filesystem::path& profile_dir) {
+  auto out = simulators();
+  auto add = [&](const std::vector<instruments::DiscoveredDevice>& found) {
+    for (const auto& d : found) out.push_back({d.kind, d.uri, d.name, d.detail});
+  };
+  add(instruments::discover_usb_spectrometers());
+  add(instruments::discover_serial_ports());
+  if (!profile_dir.empty()) add(instruments::discover_configured(profile_dir));
+  return out;
+}
+
+}  // namespace
+
+DeviceKind device_kind(std::string_view uri) {
+  if (starts_with(uri, "sim:laser") || starts_with(uri, "modbus-")) return DeviceKind::laser;
+  return DeviceKind::spectrometer;
+}
+
+std::vector<BandMarker> polystyrene_bands(const std::filesystem::path& json) {
+  std::vector<BandMarker> out;
+  auto standards = spectra::load_reference_standards(json);
+  if (!standards) return out;
+  auto ps = spectra::find_standard(*standards, "polystyrene");
+  if (!ps) return out;
+  for (const auto& b : ps->bands)
+    if (b.relative_intensity >= 3 || b.primary) out.push_back({b.shift_cm1, fmt::format("PS {:.0f}", b.shift_cm1)});
+  return out;
+}
+
+namespace {
+
+Result<std::unique_ptr<instruments::Spectrometer>> open_coupled(std::string_view uri,
+                                                                instruments::LaserIlluminationFn light) {
+  instruments::SpectrometerOpenOptions so;
+  so.laser = std::move(light);
+  return instruments::open_spectrometer(uri, so);
+}
+
+LaserControlOptions laser_options(const DeviceBenchOptions& o) {
+  LaserControlOptions l;
+  l.worker = o.laser_worker;
+  l.open = o.open_laser;
+  if (!l.open) {
+    l.open = [dir = o.profile_dir](std::string_view uri) -> Result<std::unique_ptr<instruments::LaserSource>> {
+      instruments::LaserOpenOptions lo;
+      lo.profile_dir = dir;
+      auto laser = instruments::open_laser(uri, lo);
+      if (!laser) return tl::unexpected(laser.error());
+      return std::unique_ptr<instruments::LaserSource>(std::move(*laser));
+    };
+  }
+  return l;
+}
+
+}  // namespace
+
+DeviceBench::DeviceBench(DeviceBenchOptions options)
+    : options_(std::move(options)), board_(options_.notify), laser_(board_, laser_options(options_)),
+      spectrometer_(board_,
+                    SpectrometerWorkerOptions{
+                        options_.open_spectrometer ? options_.open_spectrometer : SpectrometerOpener(open_coupled),
+                        // The simulated sample sees exactly what the connected laser emits.
+                        [this] {
+                          const auto l = laser_.light();
+                          return instruments::LaserIllumination{l.emitting, l.power_mw, l.wavelength_nm};
+                        },
+                        options_.notify, options_.integration_ms, options_.accumulations, options_.processing, 64}),
+      calibration_(board_), batch_(make_batch_service(board_)), control_(64),
+      control_thread_([this](std::stop_token st) { run_control(std::move(st)); }) {
+  board_.update([&](StatusSnapshot& st) {
+    st.reference_bands = options_.reference_bands;
+    st.processing = options_.processing;
+    st.instruments = simulators();
+    board_.append_log(st, LogLevel::info, "bench started (real device workers)");
+  });
+  if (!options_.laser_uri.empty()) submit(cmd::Connect{options_.laser_uri});
+  if (!options_.spectrometer_uri.empty()) submit(cmd::Connect{options_.spectrometer_uri});
+}
+
+DeviceBench::~DeviceBench() {
+  // The laser goes off before anything else is torn down.
+  laser_.shutdown();
+  spectrometer_.cancel_acquisition();
+  control_thread_.request_stop();
+  calibration_.cancel();
+}
+
+PushResult DeviceBench::submit(UiCommand command) {
+  if (is_safety_command(command)) {
+    // The laser first; a Stop also ends live mode and cuts a running acquisition short.
+    const bool stop = holds<cmd::Stop>(command);
+    const PushResult r = laser_.submit(stop ? UiCommand(cmd::Stop{}) : command);
+    if (stop) {
+      spectrometer_.cancel_acquisition();
+      (void)spectrometer_.submit(cmd::Stop{});
+    }
+    return r;
+  }
+  if (const auto* c = std::get_if<cmd::Connect>(&command)) {
+    return device_kind(c->uri) == DeviceKind::laser ? laser_.submit(std::move(command))
+                                                    : spectrometer_.submit(std::move(command));
+  }
+  if (holds<cmd::Disconnect>(command)) {
+    const PushResult r = laser_.submit(command);
+    spectrometer_.cancel_acquisition();
+    (void)spectrometer_.submit(std::move(command));
+    return r;
+  }
+  if (is_laser_command(command)) return laser_.submit(std::move(command));
+  if (is_spectrometer_command(command)) return spectrometer_.submit(std::move(command));
+  return control_.try_push(std::move(command));
+}
+
+std::shared_ptr<const SpectrumSnapshot> DeviceBench::latest_spectrum() const { return spectrometer_.latest(); }
+
+std::shared_ptr<const StatusSnapshot> DeviceBench::latest_status() const { return board_.latest(); }
+
+void DeviceBench::run_control(std::stop_token stop) {
+  while (!stop.stop_requested()) {
+    if (!control_.wait_for(stop, 200ms)) continue;
+    auto c = control_.try_pop();
+    if (!c) continue;
+    std::visit(
+        [&](const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, cmd::RefreshInstruments>) {
+            auto found = discover(options_.profile_dir);
+            board_.update([&](StatusSnapshot& st) {
+              st.instruments = std::move(found);
+              board_.append_log(st, LogLevel::info, fmt::format("discovery: {} instruments", st.instruments.size()));
+            });
+          } else if constexpr (std::is_same_v<T, cmd::StartCalibration>) {
+            calibration_.start(v.trajectory_path, v.scenario_path);
+          } else if constexpr (std::is_same_v<T, cmd::CancelCalibration>) {
+            calibration_.cancel();
+          } else if constexpr (std::is_same_v<T, cmd::LoadPlan>) {
+            batch_->load(v.path);
+          } else if constexpr (std::is_same_v<T, cmd::ValidatePlan>) {
+            batch_->validate();
+          } else if constexpr (std::is_same_v<T, cmd::RunPlan>) {
+            batch_->run();
+          } else if constexpr (std::is_same_v<T, cmd::CancelPlan>) {
+            batch_->cancel();
+          } else if constexpr (std::is_same_v<T, cmd::OpenResults>) {
+            board_.log(LogLevel::info, "results are in " + v.dir);
+          }
+        },
+        *c);
+  }
+}
+
+}  // namespace ramanbench::core::bench
