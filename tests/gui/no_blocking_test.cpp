@@ -1,28 +1,51 @@
-// The no-blocking rule (gui.md §6): with a simulated spectrometer that hangs in acquisition
-// for 10 s, the headless driver over the real frame-loop steps (snapshot copy, UI, try-push)
-// still advances 120 frames in well under a second and queues Stop at once.
+// The no-blocking rule (gui.md §6) over DeviceBench, the real device workers: with a
+// spectrometer whose acquisition hangs for 10 s, the headless driver over the frame-loop steps
+// (lease, snapshot copy, UI, try-push) still advances 120 frames in well under a second and
+// Stop reaches the laser at once.
 #include <gtest/gtest.h>
 #include <chrono>
 #include <thread>
 
-#include "ramanbench/core/sim_bench.hpp"
+#include "bench_fixtures.hpp"
 #include "ramanbench/gui/operator_ui.hpp"
 #include "ramanbench/gui_test/headless_driver.hpp"
 
 namespace core = ramanbench::core;
+namespace bench = ramanbench::core::bench;
 namespace gui = ramanbench::gui;
+using namespace ramanbench::bench_test;
 using ramanbench::gui_test::HeadlessDriver;
 using namespace std::chrono_literals;
 
 namespace {
 
+// sim:laser (its register model reachable) and sim:wasatch-785 behind a HangGate.
+struct Rig {
+  std::shared_ptr<ramanbench::instruments::FakeLaserLink> link = make_link();
+  std::shared_ptr<HangGate> gate = std::make_shared<HangGate>();
+  std::unique_ptr<bench::DeviceBench> bench;
+  explicit Rig(double integration_ms, std::chrono::milliseconds hang = 0ms) {
+    gate->hang = hang;
+    bench::DeviceBenchOptions o;
+    o.open_laser = fake_link_opener(link);
+    o.open_spectrometer = hanging_opener(gate);
+    o.laser_uri = "sim:laser";
+    o.spectrometer_uri = "sim:wasatch-785?sample=polystyrene";
+    o.integration_ms = integration_ms;
+    bench = std::make_unique<bench::DeviceBench>(o);
+    bench->submit(core::cmd::SetLive{true});
+  }
+  ~Rig() { gate->release(); }
+};
+
 struct Loop {
-  explicit Loop(core::SimulatedBench& b) : bench(b) {}
-  core::SimulatedBench& bench;
+  explicit Loop(bench::DeviceBench& b) : bench(b) {}
+  bench::DeviceBench& bench;
   gui::UiState state;
   std::vector<core::PushResult> pushes;
   std::vector<core::UiCommand> sent;
   void frame() {
+    bench.renew_lease();
     const auto spectrum = bench.latest_spectrum();
     const auto status = bench.latest_status();
     const auto in = core::make_ui_inputs(spectrum.get(), status.get(), 0.0);
@@ -35,13 +58,28 @@ struct Loop {
 
 }  // namespace
 
-TEST(NoBlocking, HungAcquisitionDoesNotStallFramesAndStopIsQueuedAtOnce) {
-  core::SimBenchOptions o;
-  o.acquisition_hang = 10s;
-  core::SimulatedBench bench(o);
-  std::this_thread::sleep_for(30ms);  // let the worker enter the hang
-  Loop loop(bench);
+TEST(NoBlocking, HungAcquisitionDoesNotStallFramesAndStopReachesTheLaserAtOnce) {
+  Rig rig(10, 10s);
+  ASSERT_TRUE(wait_until([&] { return rig.gate->hung.load() == 1; }));  // the worker is inside the hang
+  Loop loop(*rig.bench);
   HeadlessDriver driver([&] { loop.frame(); });
+  // Arm and emit through the UI, as an operator would, while the spectrometer hangs.
+  driver.frames(2);
+  ASSERT_TRUE(wait_until([&] {
+    driver.frames(1);
+    return loop.state.frames > 0 && rig.bench->latest_status()->device.laser.state == core::LaserState::armed;
+  }));
+  rig.bench->submit(core::cmd::SetPower{50});
+  driver.click(driver.item_center("laser/arm"));
+  ASSERT_TRUE(wait_until([&] {
+    driver.frames(1);
+    return rig.bench->latest_status()->device.laser.operator_armed;
+  }));
+  driver.click(driver.item_center("laser/emission"));
+  ASSERT_TRUE(wait_until([&] {
+    driver.frames(1);
+    return device_emitting(*rig.link);
+  }));
 
   const auto t0 = std::chrono::steady_clock::now();
   driver.frames(120);
@@ -54,30 +92,47 @@ TEST(NoBlocking, HungAcquisitionDoesNotStallFramesAndStopIsQueuedAtOnce) {
   ASSERT_FALSE(loop.sent.empty());
   EXPECT_TRUE(core::holds<core::cmd::Stop>(loop.sent.back()));
   EXPECT_EQ(loop.pushes.back(), core::PushResult::queued);
-  const auto pending = bench.pending_commands();
+  // The spectrometer worker is hung, so its Stop waits in its queue; the laser's does not.
+  const auto pending = rig.bench->pending_spectrometer_commands();
   ASSERT_FALSE(pending.empty());
-  EXPECT_TRUE(core::holds<core::cmd::Stop>(pending.back())) << "the worker is hung, Stop waits in its queue";
+  EXPECT_TRUE(core::holds<core::cmd::Stop>(pending.back()));
+  ASSERT_TRUE(wait_until([&] {
+    driver.frames(1);
+    return !device_emitting(*rig.link);
+  }));
+  EXPECT_EQ(rig.gate->hung.load(), 1) << "the laser went off while the acquisition was still hung";
 }
 
 TEST(NoBlocking, KeyboardStopIsQueuedWhileTheDeviceHangs) {
-  core::SimBenchOptions o;
-  o.acquisition_hang = 10s;
-  core::SimulatedBench bench(o);
-  Loop loop(bench);
+  Rig rig(10, 10s);
+  ASSERT_TRUE(wait_until([&] { return rig.gate->hung.load() == 1; }));
+  Loop loop(*rig.bench);
   HeadlessDriver driver([&] { loop.frame(); });
   driver.frames(2);
   driver.press_key(ramanbench::gui_test::k_key_escape);
   ASSERT_FALSE(loop.sent.empty());
   EXPECT_TRUE(core::holds<core::cmd::Stop>(loop.sent.back()));
-  EXPECT_TRUE(core::holds<core::cmd::Stop>(bench.pending_commands().back()));
+  EXPECT_TRUE(core::holds<core::cmd::Stop>(rig.bench->pending_spectrometer_commands().back()));
 }
 
 // A measurement, not an assertion (timing depends on the machine): the headless frame loop
-// paced at 60 Hz over a SimulatedBench streaming at 10 ms integrations (100 spectra/s).
+// paced at 60 Hz over DeviceBench streaming sim:wasatch-785 at 10 ms integrations (the
+// 100 spectra/s goal), with the laser emitting so every frame has Raman peaks to process.
 TEST(NoBlocking, MeasureFrameRateWhileStreaming) {
-  core::SimBenchOptions o;
-  o.integration_ms = 10;
-  core::SimulatedBench bench(o);
+  Rig rig(10);
+  auto& bench = *rig.bench;
+  bench.submit(core::cmd::SetPower{50});
+  bench.submit(core::cmd::Arm{});
+  ASSERT_TRUE(wait_until([&] {
+    bench.renew_lease();
+    return bench.latest_status()->device.laser.state == core::LaserState::armed &&
+           bench.latest_status()->device.laser.operator_armed;
+  }));
+  bench.submit(core::cmd::SetEmission{true});
+  ASSERT_TRUE(wait_until([&] {
+    bench.renew_lease();
+    return bench.latest_status()->device.laser.state == core::LaserState::emitting;
+  }));
   Loop loop(bench);
   double work_ms_max = 0, work_ms_sum = 0;
   std::uint64_t shown = 0, last_seq = 0;
