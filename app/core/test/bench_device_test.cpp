@@ -256,6 +256,8 @@ TEST(DeviceBench, ApplyLambdaOptIsClampedToTheLasersRangeWithAWarning) {
 TEST(DeviceBench, ConnectFailureIsOneLineAndNothingElseStops) {
   Rig r;
   ASSERT_TRUE(r.connected());
+  EXPECT_EQ(r.status().device.connection, core::Connection::connected);
+  EXPECT_EQ(r.status().device.uri, "sim:laser, sim:wasatch-785?sample=polystyrene");
   r.bench->submit(cmd::Connect{"sim:usb9999"});
   ASSERT_TRUE(r.wait([&] { return r.status().device.spectrometer.connection == core::Connection::failed; }));
   const auto e = r.status().device.error;
@@ -301,4 +303,20 @@ TEST(DeviceBench, CalibrationCancelAndBadInput) {
   ASSERT_TRUE(r.wait([&] { return r.status().calibration.stage == "cancelled"; }, 120000ms));
   EXPECT_FALSE(r.status().calibration.running);
   EXPECT_FALSE(r.status().calibration.lambda_opt_nm);
+}
+
+TEST(DeviceBench, DiscoveryListsTheSimulatorsAndWhatIsAttached) {
+  Rig r;
+  r.bench->submit(cmd::RefreshInstruments{});
+  ASSERT_TRUE(r.wait([&] { return r.log_has("discovery:"); }));
+  const auto list = r.status().instruments;
+  const auto has = [&](std::string_view uri) {
+    return std::any_of(list.begin(), list.end(), [&](const core::InstrumentEntry& e) { return e.uri == uri; });
+  };
+  EXPECT_TRUE(has("sim:laser"));
+  EXPECT_TRUE(has("sim:wasatch-785?sample=polystyrene"));
+  EXPECT_EQ(bench::device_kind("sim:laser"), bench::DeviceKind::laser);
+  EXPECT_EQ(bench::device_kind("modbus-tcp://127.0.0.1:1502"), bench::DeviceKind::laser);
+  EXPECT_EQ(bench::device_kind("usb://2457:101e"), bench::DeviceKind::spectrometer);
+  EXPECT_EQ(bench::device_kind("sim:usb4000"), bench::DeviceKind::spectrometer);
 }

@@ -66,7 +66,6 @@ void LaserControl::run(std::stop_token stop) {
       light_.publish(std::make_shared<LaserLight>(LaserLight{st.state == instruments::LaserState::emitting,
                                                              st.actual_power_mw.value_or(0.0),
                                                              st.actual_wavelength_nm.value_or(0.0)}));
-      if (!snap->last_error.empty()) ui.fault_text = ui.fault_text.empty() ? snap->last_error : ui.fault_text;
     } else {
       light_.publish(std::make_shared<LaserLight>());
     }

@@ -26,6 +26,7 @@ class StatusBoard {
     {
       std::lock_guard lock(mutex_);
       edit(draft_);
+      summarise(draft_.device);
       copy = std::make_shared<StatusSnapshot>(draft_);
     }
     value_.publish(std::move(copy));
@@ -47,6 +48,18 @@ class StatusBoard {
   }
 
   [[nodiscard]] std::shared_ptr<const StatusSnapshot> latest() const { return value_.load(); }
+
+  // The bench as a whole: connected while either instrument is, failed when one failed and
+  // none is connected; the URI line names both.
+  static void summarise(DeviceStatus& d) {
+    const auto l = d.laser.connection, s = d.spectrometer.connection;
+    if (l == Connection::connected || s == Connection::connected) d.connection = Connection::connected;
+    else if (l == Connection::connecting || s == Connection::connecting) d.connection = Connection::connecting;
+    else if (l == Connection::failed || s == Connection::failed) d.connection = Connection::failed;
+    else d.connection = Connection::disconnected;
+    d.uri = d.laser.uri;
+    if (!d.spectrometer.uri.empty()) d.uri += (d.uri.empty() ? "" : ", ") + d.spectrometer.uri;
+  }
 
   static constexpr std::size_t k_log_lines = 200;
 
