@@ -9,3 +9,5 @@ if(TARGET ramanbench_instruments)
 endif()
 # The GUI's DeviceBench runs the calibration engine (SIL + cascaded EKF) in the background.
 target_link_libraries(ramanbench_core PUBLIC ramanbench::calibration)
+# Batch plans read one mixed-type key (excitation_nm) straight from toml++.
+target_link_libraries(ramanbench_core PRIVATE tomlplusplus::tomlplusplus)
