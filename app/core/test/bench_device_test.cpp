@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <numeric>
+#include <fmt/core.h>
+#include <unistd.h>
 
 #include "bench_fixtures.hpp"
 #include "ramanbench/core/bench/spectrum_processing.hpp"
@@ -34,8 +36,12 @@ struct Rig {
   std::shared_ptr<HangGate> gate = std::make_shared<HangGate>();
   std::unique_ptr<bench::DeviceBench> bench;
 
-  explicit Rig(double integration_ms = 20, std::chrono::milliseconds lease = 1000ms, bool laser = true) {
+  explicit Rig(double integration_ms = 20, std::chrono::milliseconds lease = 1000ms, bool laser = true,
+               std::filesystem::path results = {}) {
     bench::DeviceBenchOptions o;
+    o.profile_dir = k_assets / "devices";
+    o.reference_standards_json = k_assets / "calibration/reference_standards.json";
+    if (!results.empty()) o.batch_results_root = results;
     o.open_laser = fake_link_opener(link);
     o.open_spectrometer = hanging_opener(gate);
     o.laser_worker.lease = lease;
@@ -319,4 +325,37 @@ TEST(DeviceBench, DiscoveryListsTheSimulatorsAndWhatIsAttached) {
   EXPECT_EQ(bench::device_kind("modbus-tcp://127.0.0.1:1502"), bench::DeviceKind::laser);
   EXPECT_EQ(bench::device_kind("usb://2457:101e"), bench::DeviceKind::spectrometer);
   EXPECT_EQ(bench::device_kind("sim:usb4000"), bench::DeviceKind::spectrometer);
+}
+
+TEST(DeviceBench, BatchPlanIsValidatedAndRunByThePlanRunnerWithTheBenchsInstrumentsReleased) {
+  const auto results = std::filesystem::temp_directory_path() / fmt::format("bench_batch_{}", ::getpid());
+  std::filesystem::remove_all(results);
+  Rig r(20, 1000ms, true, results);
+  ASSERT_TRUE(r.connected());
+  r.bench->submit(cmd::LoadPlan{"/nonexistent/plan.toml"});
+  r.bench->submit(cmd::ValidatePlan{});
+  ASSERT_TRUE(r.wait([&] { return r.status().batch.validated; }));
+  EXPECT_FALSE(r.status().batch.valid);
+  EXPECT_NE(r.status().batch.validation_message.find("/nonexistent/plan.toml"), std::string::npos)
+      << r.status().batch.validation_message;
+  r.bench->submit(cmd::RunPlan{});
+  ASSERT_TRUE(r.wait([&] { return r.log_has("batch run refused: validate the plan first"); }));
+
+  r.bench->submit(cmd::LoadPlan{(k_assets / "plans/polystyrene_repeats.toml").string()});
+  r.bench->submit(cmd::ValidatePlan{});
+  ASSERT_TRUE(r.wait([&] { return r.status().batch.valid; }));
+  EXPECT_EQ(r.status().batch.total_steps, 5);
+  r.bench->submit(cmd::RunPlan{});
+  ASSERT_TRUE(r.wait([&] { return r.status().batch.running; }));
+  ASSERT_TRUE(r.wait([&] { return !r.status().batch.running; }, 120000ms));
+  const auto b = r.status().batch;
+  EXPECT_TRUE(b.error.empty()) << b.error;
+  EXPECT_EQ(b.done_steps, 5) << b.current_step;
+  EXPECT_NE(b.current_step.find("done: 5 spectra"), std::string::npos) << b.current_step;
+  EXPECT_EQ(r.laser().connection, core::Connection::disconnected) << "the runner owned the laser, not the bench";
+  EXPECT_FALSE(device_emitting(*r.link));
+  EXPECT_TRUE(std::filesystem::exists(results / "polystyrene_repeats" / "summary.csv"));
+  r.bench->submit(cmd::OpenResults{b.results_dir});
+  ASSERT_TRUE(r.wait([&] { return r.log_has("(5 spectra in summary.csv)"); }));
+  std::filesystem::remove_all(results);
 }

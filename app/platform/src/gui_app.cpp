@@ -46,6 +46,7 @@ int run_gui(const GuiOptions& o) {
                         : o.sim                     ? "sim:wasatch-785?sample=polystyrene"
                                                     : "";
   bo.profile_dir = assets / "devices";
+  bo.reference_standards_json = assets / "calibration" / "reference_standards.json";
   bo.integration_ms = std::clamp(static_cast<double>(state.integration_ms), 1.0, 60000.0);
   bo.accumulations = std::max(state.accumulations, 1);
   bo.processing = state.processing;

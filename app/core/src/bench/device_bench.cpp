@@ -3,6 +3,7 @@
 #include "ramanbench/core/bench/device_bench.hpp"
 
 #include <fmt/core.h>
+#include <fstream>
 
 #include "ramanbench/instruments/discovery.hpp"
 #include "ramanbench/instruments/laser_factory.hpp"
@@ -43,6 +44,15 @@ std::vector<InstrumentEntry> discover(const std::filesystem::path& profile_dir) 
   add(instruments::discover_serial_ports());
   if (!profile_dir.empty()) add(instruments::discover_configured(profile_dir));
   return out;
+}
+
+// What "Open results" reports: the folder and how many spectra its summary lists.
+std::string results_line(const std::filesystem::path& dir) {
+  std::ifstream summary(dir / "summary.csv");
+  if (!summary) return fmt::format("results: {} has no summary.csv yet", dir.string());
+  std::size_t rows = 0;
+  for (std::string line; std::getline(summary, line);) rows += line.empty() ? 0 : 1;
+  return fmt::format("results: {} ({} spectra in summary.csv)", dir.string(), rows > 0 ? rows - 1 : 0);
 }
 
 }  // namespace
@@ -101,7 +111,11 @@ DeviceBench::DeviceBench(DeviceBenchOptions options)
                           return instruments::LaserIllumination{l.emitting, l.power_mw, l.wavelength_nm};
                         },
                         options_.notify, options_.integration_ms, options_.accumulations, options_.processing, 64}),
-      calibration_(board_), batch_(make_batch_service(board_)), control_(64),
+      calibration_(board_),
+      batch_(make_batch_service(board_, BatchContext{options_.profile_dir, options_.reference_standards_json,
+                                                     options_.batch_results_root,
+                                                     [this] { return release_instruments(); }})),
+      control_(64),
       control_thread_([this](std::stop_token st) { run_control(std::move(st)); }) {
   board_.update([&](StatusSnapshot& st) {
     st.reference_bands = options_.reference_bands;
@@ -147,6 +161,25 @@ PushResult DeviceBench::submit(UiCommand command) {
   return control_.try_push(std::move(command));
 }
 
+std::string DeviceBench::release_instruments() {
+  (void)submit(cmd::Disconnect{});
+  const auto released = [&] {
+    const auto st = board_.latest();
+    return st->device.laser.connection != Connection::connected &&
+           st->device.laser.connection != Connection::connecting &&
+           st->device.spectrometer.connection != Connection::connected &&
+           st->device.spectrometer.connection != Connection::connecting;
+  };
+  // The batch thread waits here, never the frame loop; a disconnect takes one acquisition.
+  const auto end = std::chrono::steady_clock::now() + 30s;
+  while (!released()) {
+    if (std::chrono::steady_clock::now() > end) return "the bench's instruments did not disconnect within 30 s";
+    std::this_thread::sleep_for(10ms);
+  }
+  board_.log(LogLevel::info, "batch: the bench's instruments are released to the plan runner (laser off)");
+  return "";
+}
+
 std::shared_ptr<const SpectrumSnapshot> DeviceBench::latest_spectrum() const { return spectrometer_.latest(); }
 
 std::shared_ptr<const StatusSnapshot> DeviceBench::latest_status() const { return board_.latest(); }
@@ -178,7 +211,7 @@ void DeviceBench::run_control(std::stop_token stop) {
           } else if constexpr (std::is_same_v<T, cmd::CancelPlan>) {
             batch_->cancel();
           } else if constexpr (std::is_same_v<T, cmd::OpenResults>) {
-            board_.log(LogLevel::info, "results are in " + v.dir);
+            board_.log(LogLevel::info, results_line(v.dir));
           }
         },
         *c);

@@ -37,7 +37,7 @@ struct UiState {
   core::ProcessingSettings processing;
   std::string trajectory_path = "assets/trajectories/drive0708_0-300s.csv";
   std::string scenario_path = "assets/scenarios/butterfly_drive0708.toml";
-  std::string plan_path = "assets/plans/example.toml";
+  std::string plan_path = "assets/plans/polystyrene_repeats.toml";
   float left_panel_width = 420;
   // Derived each frame.
   DisplaySpectrum display;

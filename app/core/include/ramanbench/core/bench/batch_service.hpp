@@ -1,7 +1,9 @@
 // The Batch panel's seam: load and validate a plan, run it with progress, cancel. DeviceBench
-// talks only to this interface, so the plan runner can be wired in without touching it.
+// talks only to this interface; batch_service.cpp adapts the plan runner (core/batch) to it.
 #pragma once
 
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -14,11 +16,19 @@ class BatchService {
   virtual ~BatchService() = default;
   virtual void load(const std::string& plan_path) = 0;
   virtual void validate() = 0;
-  virtual void run() = 0;
-  virtual void cancel() = 0;
+  virtual void run() = 0;     // never waits for the run; a running plan is left alone
+  virtual void cancel() = 0;  // never waits
 };
 
-// The service this build provides (see batch_service.cpp).
-std::unique_ptr<BatchService> make_batch_service(StatusBoard& board);
+struct BatchContext {
+  std::filesystem::path profile_dir;               // laser profiles
+  std::filesystem::path reference_standards_json;  // for [processing.xaxis] standard = NAME
+  std::filesystem::path results_root = "batch-results";  // a plan's results go to ROOT/<plan stem>
+  // The runner opens the plan's instruments itself (one owner per device handle): this lets
+  // the bench's own workers go first, laser off. Returns an error line, or "" when released.
+  std::function<std::string()> release_instruments;
+};
+
+std::unique_ptr<BatchService> make_batch_service(StatusBoard& board, BatchContext context);
 
 }  // namespace ramanbench::core::bench

@@ -28,6 +28,8 @@ DeviceKind device_kind(std::string_view uri);
 struct DeviceBenchOptions {
   std::string laser_uri, spectrometer_uri;  // connected at start when not empty
   std::filesystem::path profile_dir;        // laser profiles (assets/devices)
+  std::filesystem::path reference_standards_json;  // batch plans' [processing.xaxis] standards
+  std::filesystem::path batch_results_root = "batch-results";
   LaserOpener open_laser;                   // default: instruments::open_laser
   SpectrometerOpener open_spectrometer;     // default: instruments::open_spectrometer, coupled to the laser
   LaserWorkerOptions laser_worker;
@@ -54,6 +56,7 @@ class DeviceBench final : public BenchPort {
 
  private:
   void run_control(std::stop_token stop);
+  std::string release_instruments();  // for the batch runner: both disconnected, laser off
 
   DeviceBenchOptions options_;
   StatusBoard board_;
