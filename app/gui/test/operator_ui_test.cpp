@@ -119,6 +119,34 @@ TEST(OperatorUi, ConnectByUriAndShowErrors) {
   EXPECT_EQ(std::get<cmd::Connect>(h.commands.back()).uri, "sim:usb4000");
 }
 
+TEST(OperatorUi, DiscoveredInstrumentsConnectByTheirUri) {
+  Harness h;
+  h.status.instruments = {{"simulator", "sim:laser", "RBL-1", ""},
+                          {"usb-spectrometer", "usb://2457:101e?serial=WP-00123", "WP-785", "serial WP-00123"}};
+  h.driver.frames(2);
+  h.driver.click(h.driver.item_center("instruments/refresh"));
+  ASSERT_EQ(h.count<cmd::RefreshInstruments>(), 1);
+  h.driver.click(h.driver.item_center("instruments/entry_1"));
+  ASSERT_EQ(h.count<cmd::Connect>(), 1);
+  EXPECT_EQ(std::get<cmd::Connect>(h.commands.back()).uri, "usb://2457:101e?serial=WP-00123");
+  EXPECT_EQ(h.state.uri, "usb://2457:101e?serial=WP-00123");
+}
+
+TEST(OperatorUi, AnUnreadLaserStateBlocksArmAndEmission) {
+  Harness h;
+  h.status.device.laser.state = core::LaserState::unknown;
+  h.driver.frames(2);
+  h.driver.click(h.driver.item_center("laser/arm"));
+  h.driver.click(h.driver.item_center("laser/emission"));
+  EXPECT_EQ(h.count<cmd::Arm>(), 0);
+  EXPECT_EQ(h.count<cmd::SetEmission>(), 0);
+  h.status.device.laser.connection = core::Connection::disconnected;  // and no laser at all
+  h.status.device.laser.state = core::LaserState::off;
+  h.driver.frames(2);
+  h.driver.click(h.driver.item_center("laser/arm"));
+  EXPECT_EQ(h.count<cmd::Arm>(), 0);
+}
+
 TEST(OperatorUi, CalibrationAndBatchCommands) {
   Harness h;
   core::CalibrationStatus& c = h.status.calibration;
