@@ -101,7 +101,7 @@ class PlanRunnerService final : public BatchService {
       running_ = false;
     };
     if (context_.release_instruments) {
-      if (auto e = context_.release_instruments(); !e.empty()) return finish(LogLevel::error, "not started", e);
+      if (auto e = context_.release_instruments(stop); !e.empty()) return finish(LogLevel::error, "not started", e);
     }
     batch::RunOptions o;
     o.out_dir = results_dir(plan);

@@ -114,7 +114,7 @@ DeviceBench::DeviceBench(DeviceBenchOptions options)
       calibration_(board_),
       batch_(make_batch_service(board_, BatchContext{options_.profile_dir, options_.reference_standards_json,
                                                      options_.batch_results_root,
-                                                     [this] { return release_instruments(); }})),
+                                                     [this](std::stop_token stop) { return release_instruments(std::move(stop)); }})),
       control_(64),
       control_thread_([this](std::stop_token st) { run_control(std::move(st)); }) {
   board_.update([&](StatusSnapshot& st) {
@@ -161,7 +161,7 @@ PushResult DeviceBench::submit(UiCommand command) {
   return control_.try_push(std::move(command));
 }
 
-std::string DeviceBench::release_instruments() {
+std::string DeviceBench::release_instruments(std::stop_token stop) {
   (void)submit(cmd::Disconnect{});
   const auto released = [&] {
     const auto st = board_.latest();
@@ -173,6 +173,7 @@ std::string DeviceBench::release_instruments() {
   // The batch thread waits here, never the frame loop; a disconnect takes one acquisition.
   const auto end = std::chrono::steady_clock::now() + 30s;
   while (!released()) {
+    if (stop.stop_requested()) return "cancelled before the run started";
     if (std::chrono::steady_clock::now() > end) return "the bench's instruments did not disconnect within 30 s";
     std::this_thread::sleep_for(10ms);
   }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <stop_token>
 #include <string>
 
 #include "ramanbench/core/bench/status_board.hpp"
@@ -26,7 +27,7 @@ struct BatchContext {
   std::filesystem::path results_root = "batch-results";  // a plan's results go to ROOT/<plan stem>
   // The runner opens the plan's instruments itself (one owner per device handle): this lets
   // the bench's own workers go first, laser off. Returns an error line, or "" when released.
-  std::function<std::string()> release_instruments;
+  std::function<std::string(std::stop_token)> release_instruments;
 };
 
 std::unique_ptr<BatchService> make_batch_service(StatusBoard& board, BatchContext context);

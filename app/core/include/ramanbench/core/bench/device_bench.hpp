@@ -56,7 +56,7 @@ class DeviceBench final : public BenchPort {
 
  private:
   void run_control(std::stop_token stop);
-  std::string release_instruments();  // for the batch runner: both disconnected, laser off
+  std::string release_instruments(std::stop_token stop);  // for the batch runner: both disconnected, laser off
 
   DeviceBenchOptions options_;
   StatusBoard board_;
