@@ -26,13 +26,19 @@ add_executable(ramanbench_gui_render_test render_test.cpp)
 target_link_libraries(ramanbench_gui_render_test PRIVATE ramanbench_gui_test_driver ramanbench::platform
                       ramanbench::core ramanbench_options GTest::gtest GTest::gtest_main)
 if(XVFB_RUN)
+  # xvfb-run -a starts its search for a free display at 99 by default; builds of several
+  # worktrees on one machine then race for the same number (a test loses its display
+  # mid-run). Each build directory starts its search at its own number instead.
+  string(MD5 _build_hash "${CMAKE_BINARY_DIR}")
+  string(SUBSTRING "${_build_hash}" 0 4 _build_hash)
+  math(EXPR _xvfb_server "0x${_build_hash} % 800 + 100")
   # Mesa's dlopen'ed driver reports ~224 bytes of leaks: only these tests ignore leaks.
   set(_env "LIBGL_ALWAYS_SOFTWARE=1;UI_ARTIFACT_DIR=${_artifacts};ASAN_OPTIONS=detect_leaks=0")
-  add_test(NAME gui.render COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:ramanbench_gui_render_test>)
+  add_test(NAME gui.render COMMAND ${XVFB_RUN} -a -n ${_xvfb_server} -s "-screen 0 1280x800x24" $<TARGET_FILE:ramanbench_gui_render_test>)
   # RESOURCE_LOCK: two xvfb-run -a started together can pick the same display number.
   set_tests_properties(gui.render PROPERTIES LABELS "gui;xvfb" TIMEOUT 120 ENVIRONMENT "${_env}" RESOURCE_LOCK xvfb)
   add_test(NAME gui.smoke_sim_screenshot
-           COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:ramanbench> gui --sim --frames 30
+           COMMAND ${XVFB_RUN} -a -n ${_xvfb_server} -s "-screen 0 1280x800x24" $<TARGET_FILE:ramanbench> gui --sim --frames 30
                    --screenshot ${_artifacts}/app.png --settings ${CMAKE_CURRENT_BINARY_DIR}/smoke_settings.json)
   set_tests_properties(gui.smoke_sim_screenshot PROPERTIES LABELS "gui;xvfb" TIMEOUT 120 ENVIRONMENT "${_env}"
                        RESOURCE_LOCK xvfb
