@@ -34,8 +34,10 @@ if(XVFB_RUN)
   math(EXPR _xvfb_server "0x${_build_hash} % 800 + 100")
   # Mesa's dlopen'ed driver reports ~224 bytes of leaks: only these tests ignore leaks.
   set(_env "LIBGL_ALWAYS_SOFTWARE=1;UI_ARTIFACT_DIR=${_artifacts};ASAN_OPTIONS=detect_leaks=0")
-  add_test(NAME gui.render COMMAND ${XVFB_RUN} -a -n ${_xvfb_server} -s "-screen 0 1280x800x24" $<TARGET_FILE:ramanbench_gui_render_test>)
-  # RESOURCE_LOCK: two xvfb-run -a started together can pick the same display number.
+  add_test(NAME gui.render COMMAND ${XVFB_RUN} -a -n ${_xvfb_server} -s "-screen 0 1280x800x24 -noreset" $<TARGET_FILE:ramanbench_gui_render_test>)
+  # -noreset: the render test opens a second window after closing the first; an X server that
+  # resets when its last client leaves refuses connections for a moment (a flaky "Failed to
+  # open display"). RESOURCE_LOCK: two xvfb-run -a started together can pick the same number.
   set_tests_properties(gui.render PROPERTIES LABELS "gui;xvfb" TIMEOUT 120 ENVIRONMENT "${_env}" RESOURCE_LOCK xvfb)
   add_test(NAME gui.smoke_sim_screenshot
            COMMAND ${XVFB_RUN} -a -n ${_xvfb_server} -s "-screen 0 1280x800x24" $<TARGET_FILE:ramanbench> gui --sim --frames 30
