@@ -1,7 +1,8 @@
 // The batch runner (see runner.hpp). One thread runs the plan; the laser has its worker
 // (LaserWorker: polling, heartbeats, the safety policy), the spectrometers are owned by the
-// runner. Order per spectrum: files in place → one flush → journal record (fsync) → summary
-// row, so a kill at any moment leaves either a journaled step or one that a resume re-does.
+// runner. Order per spectrum: every file renamed into place → journal record → summary row;
+// files and journal reach the disk together by a group commit (syncfs). A kill at any moment
+// leaves either a journaled step with complete files or one that a resume re-takes.
 #include "ramanbench/core/batch/runner.hpp"
 
 #include <fmt/format.h>
@@ -66,7 +67,7 @@ class LaserControl {
       if (s->polls > first_poll && pred(*s)) return {};
       if (stop_.stop_requested()) return fail(Errc::cancelled, "stopped by request");
       if (Clock::now() >= deadline) return fail(Errc::timeout, fmt::format("laser did not {} within {} ms", what, timeout.count()));
-      std::this_thread::sleep_for(2ms);
+      std::this_thread::sleep_for(200us);
     }
   }
 
@@ -111,6 +112,7 @@ struct Runner {
   bool warmed_up = false;
   std::size_t done_here = 0;
   Clock::time_point started = Clock::now();
+  Clock::time_point last_sync = Clock::now();
   std::string step_text;
 
   Runner(Plan p, const RunOptions& o) : plan(std::move(p)), opt(o) {}
@@ -153,6 +155,9 @@ struct Runner {
     auto l = instruments::open_laser(plan.instruments.laser_uri, lo);
     if (!l) return fail(l.error().code, fmt::format("laser '{}': {}", plan.instruments.laser_uri, l.error().message));
     LaserWorkerOptions wo;
+    // Each spectrum waits for a status read after its exposure, so the poll period bounds
+    // the rate at short integration times.
+    wo.poll_period = std::chrono::milliseconds(2);
     // The lease must outlive the longest gap between renewals: one spectrum's exposures plus
     // its processing and writing (renewed around each acquisition and at each progress step).
     double longest_ms = 0;
@@ -425,12 +430,20 @@ struct Runner {
     const auto before = laser->snapshot();
     auto frame = acquire(**dev, uri);
     if (!frame) return tl::unexpected(frame.error());
-    // A spectrum is only good if the laser emitted throughout its exposure.
+    // A spectrum is only good if the laser emitted throughout its exposure: it counts once a
+    // status read after the exposure ended still shows EMITTING (at most one poll period).
+    const auto exposure_end = Clock::now();
+    if (auto w = laser->wait_for([&](const LaserSnapshot& sn) { return sn.status.read_at >= exposure_end || !sn.connected; }, 5s,
+                                 "report its status after the exposure");
+        !w)
+      return tl::unexpected(w.error());
     if (auto c = check_emitting(); !c) return tl::unexpected(c.error());
     const auto after = laser->snapshot();
     if (after->status.state != LaserState::emitting)
       return fail(Errc::safety, fmt::format("laser left EMITTING during the exposure ({})", emission_fault(*after)));
 
+    if (frame->saturated_pixels > 0)
+      log(fmt::format("warning: {}: {} saturated pixels (lower power_mw or integration_ms)", step.stem, frame->saturated_pixels));
     auto spectrum = instruments::to_spectrum(**dev, *frame, s.name);
     auto& m = spectrum.meta;
     m.title = fmt::format("{} {} {:.2f} nm repeat {}", plan.name, s.name, ex.wavelength_nm, step.repeat);
@@ -470,7 +483,6 @@ struct Runner {
     progress(label + ": writing");
     StepFiles files(opt.out_dir);
     if (auto w = write(step, spectrum, dark, files, row); !w) return tl::unexpected(w.error());
-    if (auto fl = files.flush(); !fl) return tl::unexpected(fl.error());
     row.files = files.names();
     return row;
   }
@@ -574,6 +586,10 @@ struct Runner {
         fault = Fault{j.error().message, false};
         break;
       }
+      if (auto fl = sync_if_due(false); !fl) {
+        fault = Fault{fl.error().message, false};
+        break;
+      }
       // The summary row is a convenience copy of the journal; a resume rebuilds the file.
       if (auto a = append_summary(*row); !a) {
         fault = Fault{a.error().message, false};
@@ -584,8 +600,9 @@ struct Runner {
       progress(fmt::format("{} written", step.stem));
     }
 
-    // Laser off first, whatever happened; then the final summary.
+    // Laser off first, whatever happened; then what was written goes to disk.
     const auto off = laser_off();
+    if (auto fl = sync_if_due(true); !fl && !fault) fault = Fault{fl.error().message, false};
     worker->stop();
     report.laser_shutdown = off ? "emission off (verified), disconnected" : "emission off failed: " + off.error().message;
     if (!off && !fault) fault = Fault{report.laser_shutdown, false};
@@ -606,6 +623,14 @@ struct Runner {
     for (const auto& [i, r] : done) report.spectra.push_back(r);
     progress(report.outcome == RunOutcome::completed ? "completed" : report.reason);
     return report;
+  }
+
+  // Group commit: one syncfs flushes the spectra files and the journal records together.
+  Result<void> sync_if_due(bool force) {
+    const auto now = Clock::now();
+    if (!force && now - last_sync < opt.sync_interval) return {};
+    last_sync = now;
+    return StepFiles(opt.out_dir).flush();
   }
 
   Result<void> append_summary(const SummaryRow& row) {
