@@ -38,6 +38,8 @@ struct Scene {
     spectrum.excitation_nm = 785;
     spectrum.peaks = {{420, 3200, {}}};
     status.device.connection = core::Connection::connected;
+    status.device.laser.connection = core::Connection::connected;
+    status.device.spectrometer.connection = core::Connection::connected;
     status.device.laser.interlock = core::InterlockState::closed;
     status.device.laser.state = core::LaserState::emitting;
     status.device.laser.operator_armed = true;
