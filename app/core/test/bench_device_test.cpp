@@ -71,6 +71,11 @@ struct Rig {
       return p();
     }, timeout);
   }
+  [[nodiscard]] std::size_t log_count(std::string_view text) const {
+    std::size_t n = 0;
+    for (const auto& l : status().log) n += l.text.find(text) != std::string::npos ? 1 : 0;
+    return n;
+  }
   bool log_has(std::string_view text) const {
     for (const auto& l : status().log)
       if (l.text.find(text) != std::string::npos) return true;
@@ -303,12 +308,24 @@ TEST(DeviceBench, CalibrationCancelAndBadInput) {
   ASSERT_TRUE(r.wait([&] { return !r.status().calibration.error.empty(); }));
   EXPECT_NE(r.status().calibration.error.find("/nonexistent/t.csv"), std::string::npos) << r.status().calibration.error;
   EXPECT_FALSE(r.status().calibration.running);
-  r.bench->submit(cmd::StartCalibration{(k_assets / "trajectories/drive0708_0-300s.csv").string(),
-                                        (k_assets / "scenarios/butterfly_drive0708.toml").string()});
-  r.bench->submit(cmd::CancelCalibration{});
-  ASSERT_TRUE(r.wait([&] { return r.status().calibration.stage == "cancelled"; }, 120000ms));
+  // The cancel is honoured at the next stage boundary; a run (tens of ms) may still finish
+  // first on a loaded machine, so a few attempts are allowed and one must end cancelled.
+  bool cancelled = false;
+  for (int attempt = 0; attempt < 5 && !cancelled; ++attempt) {
+    const auto started = r.log_count("calibration run started");
+    r.bench->submit(cmd::StartCalibration{(k_assets / "trajectories/drive0708_0-300s.csv").string(),
+                                          (k_assets / "scenarios/butterfly_drive0708.toml").string()});
+    r.bench->submit(cmd::CancelCalibration{});
+    ASSERT_TRUE(r.wait([&] {
+      const auto c = r.status().calibration;
+      return r.log_count("calibration run started") > started && !c.running &&
+             (c.stage == "cancelled" || c.progress == 1.0);
+    }, 120000ms));
+    cancelled = r.status().calibration.stage == "cancelled";
+  }
+  ASSERT_TRUE(cancelled);
   EXPECT_FALSE(r.status().calibration.running);
-  EXPECT_FALSE(r.status().calibration.lambda_opt_nm);
+  EXPECT_FALSE(r.status().calibration.lambda_opt_nm) << "a cancelled run publishes no result";
 }
 
 TEST(DeviceBench, DiscoveryListsTheSimulatorsAndWhatIsAttached) {
