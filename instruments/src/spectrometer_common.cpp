@@ -42,6 +42,7 @@ spectra::Spectrum to_spectrum(const Spectrometer& device, const SpectrumFrame& f
   m.extra["saturated_pixels"] = std::to_string(frame.saturated_pixels);
   m.extra["settings_generation"] = std::to_string(frame.settings_generation);
   if (auto sat = device.saturation_counts()) m.extra["saturation_counts"] = std::to_string(static_cast<long>(*sat));
+  for (const auto& [key, value] : device.settings_metadata()) m.extra[key] = value;
   return s;
 }
 

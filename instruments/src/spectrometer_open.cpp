@@ -1,5 +1,6 @@
 // open_spectrometer(URI): usb://VID:PID through libusb with the model table choosing the
 // driver, or sim:MODEL with a simulated device behind the in-process transport.
+#include "ramanbench/instruments/camera_spectrometer.hpp"
 #include "ramanbench/instruments/discovery.hpp"
 #include "ramanbench/instruments/ocean_spectrometer.hpp"
 #include "ramanbench/instruments/sim_spectro_device.hpp"
@@ -9,6 +10,11 @@
 namespace ramanbench::instruments {
 
 Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, const SpectrometerOpenOptions& options) {
+  if (is_camera_uri(text)) {  // camera://, camera-file://, sim:camera (camera_open.cpp)
+    auto cam = open_camera_spectrometer(text, options);
+    if (!cam) return tl::unexpected(cam.error());
+    return std::unique_ptr<Spectrometer>(std::move(*cam));
+  }
   auto uri = parse_spectrometer_uri(text);
   if (!uri) return tl::unexpected(uri.error());
   if (uri->kind == SpectrometerUri::Kind::usb) {

@@ -11,6 +11,7 @@
 #include <stop_token>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "ramanbench/spectra/error.hpp"
@@ -104,6 +105,10 @@ class Spectrometer {
 
   // Counters of bad frames dropped (short, bad sync, wrong length) since open.
   [[nodiscard]] virtual std::uint64_t bad_frames() const = 0;
+
+  // Driver-specific settings for the spectrum metadata (key, value), e.g. a camera's achieved
+  // exposure and gain; to_spectrum copies them into meta.extra.
+  [[nodiscard]] virtual std::vector<std::pair<std::string, std::string>> settings_metadata() const { return {}; }
 
   [[nodiscard]] std::vector<double> wavelengths_nm() const;
 };
