@@ -21,6 +21,7 @@ void add_laser_command(CLI::App& root, CommandRun& run);
 void add_sim_command(CLI::App& root, CommandRun& run);
 void add_spectrometer_command(CLI::App& root, CommandRun& run);
 void add_devices_command(CLI::App& root, CommandRun& run);
+void add_calibrate_camera_command(CLI::App& root, CommandRun& run);
 
 // Prints "ramanbench COMMAND: error: MESSAGE" on stderr and returns 1.
 int report_error(std::string_view command, std::string_view message);

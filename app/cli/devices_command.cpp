@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "ramanbench/instruments/camera_discovery.hpp"
 #include "ramanbench/instruments/discovery.hpp"
 
 namespace ramanbench::cli {
@@ -33,6 +34,10 @@ int run_devices(const DevicesArgs& a) {
   print_section("USB spectrometers", instruments::discover_usb_spectrometers());
   print_section("HID devices", instruments::discover_hid_devices());
   print_section("serial ports", instruments::discover_serial_ports());
+  if (const auto cameras = instruments::discover_cameras(); cameras.empty())
+    fmt::print("cameras (V4L2):\n  (none: no /dev/video* capture device)\n");
+  else
+    print_section("cameras (V4L2)", cameras);
   std::vector<instruments::DiscoveredDevice> configured;
   auto dirs = a.config_dirs;
   if (dirs.empty()) {
@@ -46,6 +51,8 @@ int run_devices(const DevicesArgs& a) {
   print_section("configured instruments", configured);
   fmt::print("simulated spectrometers: sim:usb2000plus, sim:usb4000, sim:wasatch-785 (?sample=polystyrene|cyclohexane|"
              "silicon|rb-film&laser=NM:MW|off)\n");
+  fmt::print("camera spectrometers: camera://INDEX or camera:///dev/videoN, camera-file://PATTERN_OR_VIDEO "
+             "(?calibration=FILE), sim:camera (?sample=...&laser=NM:MW|off&lamp=neon)\n");
   return 0;
 }
 

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   cli::add_sim_command(app, run);
   cli::add_spectrometer_command(app, run);
   cli::add_devices_command(app, run);
+  cli::add_calibrate_camera_command(app, run);
 
   try {
     app.parse(argc, argv);

@@ -66,6 +66,7 @@ class CameraSpectrometer final : public Spectrometer {
   void set_dark(std::vector<double> dark_band, int frames);
   void clear_dark() { dark_.clear(); }
   [[nodiscard]] bool has_dark() const { return !dark_.empty(); }
+  [[nodiscard]] const std::vector<double>& dark() const { return dark_; }
   // One raw frame (for calibration flows and inspection), after any pending drops.
   Result<CameraImage> grab_frame(std::stop_token stop = {});
   [[nodiscard]] const CameraCalibration& calibration() const { return calibration_; }
