@@ -123,6 +123,8 @@ struct SpectrometerOpenOptions {
 
 // usb://VID:PID[?serial=S] (Ocean or Wasatch by the model table), sim:usb2000plus,
 // sim:usb4000, sim:wasatch-785 with ?sample=NAME and &laser=NM:MW | off.
+// Camera spectrometers: camera://0, camera:///dev/video0, camera-file://PATTERN (each with
+// ?calibration=FILE) and sim:camera (camera_spectrometer.hpp).
 Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view uri, const SpectrometerOpenOptions& options = {});
 
 }  // namespace ramanbench::instruments
