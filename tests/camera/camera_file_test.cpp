@@ -125,6 +125,30 @@ TEST(CameraFile, StoredDarkFramesFromTheCalibrationAreSubtracted) {
   EXPECT_EQ(a->processing.back(), "dark subtracted (stored, mean of 8 frames)");
 }
 
+TEST(CameraFile, VideoFileThroughVideoCaptureGivesTheInMemoryBandSums) {
+  auto f = write_frames(5, false);
+  const auto video = f->dir / "raman.avi";
+  auto w = write_camera_video(video, f->lit);
+  if (!w && w.error().code == Errc::unsupported) GTEST_SKIP() << w.error().message;
+  ASSERT_TRUE(w) << w.error().what();
+  auto dev = open_spectrometer("camera-file://" + video.string() + "?calibration=" + (f->dir / "camera.toml").string() + "&loop=0");
+  ASSERT_TRUE(dev) << dev.error().what();
+  ASSERT_TRUE((*dev)->set_averaging(4));
+  auto a = (*dev)->acquire();
+  ASSERT_TRUE(a) << a.error().what();
+  std::vector<double> expected(1280, 0.0);
+  for (int k = 1; k <= 4; ++k) {
+    auto b = extract_band(f->lit[static_cast<std::size_t>(k)], f->calibration);
+    ASSERT_TRUE(b);
+    for (std::size_t i = 0; i < expected.size(); ++i) expected[i] += b->sum[i] / 4;
+  }
+  // FFV1 is lossless; the decoder's BGR of a grey frame has the same luma.
+  for (std::size_t i = 0; i < expected.size(); ++i) ASSERT_NEAR(a->counts[i], expected[i], 1e-6) << "column " << i;
+  auto end = (*dev)->acquire();
+  ASSERT_FALSE(end);
+  EXPECT_NE(end.error().message.find("no more frames after 5"), std::string::npos) << end.error().message;
+}
+
 TEST(CameraFile, MissingPatternIsAClearError) {
   auto f = write_frames(1, false);
   auto dev = open_spectrometer(file_uri(*f, "nothing_%03d.png"));

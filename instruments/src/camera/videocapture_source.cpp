@@ -206,6 +206,33 @@ bool image_extension(const std::filesystem::path& p) {
 
 }  // namespace
 
+Result<void> write_camera_video(const std::filesystem::path& path, std::span<const CameraImage> frames, double fps) {
+  if (frames.empty()) return fail(Errc::invalid_argument, path.string() + ": no frames to write");
+  const auto& first = frames.front();
+  cv::VideoWriter w;
+  try {
+    if (!w.open(path.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), fps,
+                cv::Size(first.width, first.height), true))
+      return fail(Errc::unsupported, path.string() + ": no FFV1 video encoder in this OpenCV build");
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const auto& f = frames[k];
+      if (f.width != first.width || f.height != first.height || f.bit_depth != 8)
+        return fail(Errc::invalid_argument, path.string() + ": frame " + std::to_string(k) + " is not 8-bit " +
+                                                std::to_string(first.width) + "x" + std::to_string(first.height));
+      auto luma = to_luma(f);
+      if (!luma) return tl::unexpected(luma.error());
+      cv::Mat grey, bgr;
+      detail::as_mat(*luma).convertTo(grey, CV_8U);
+      cv::merge(std::vector<cv::Mat>{grey, grey, grey}, bgr);
+      w.write(bgr);
+    }
+    w.release();
+  } catch (const cv::Exception& e) {
+    return fail(Errc::io_error, path.string() + ": " + e.msg);
+  }
+  return {};
+}
+
 Result<std::unique_ptr<FrameSource>> open_v4l2_source(const std::string& device, const VideoCaptureOptions& options) {
   auto src = std::make_unique<VideoCaptureSource>(VideoCaptureSource::Kind::v4l2, device, options);
   if (auto r = src->open(); !r) return tl::unexpected(r.error());

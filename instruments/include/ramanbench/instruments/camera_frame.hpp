@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -86,5 +87,8 @@ Result<std::unique_ptr<FrameSource>> open_file_source(const std::string& pattern
 // PNG/TIFF/... through OpenCV's image codecs (8- or 16-bit, 1 or 3 channels); errors name the file.
 Result<CameraImage> read_camera_image(const std::filesystem::path& path);
 Result<void> write_camera_image(const std::filesystem::path& path, const CameraImage& image);
+// 8-bit frames as a lossless FFV1 video (.avi/.mkv) through cv::VideoWriter, for tests and
+// recordings; Errc::unsupported when this OpenCV build has no encoder for it.
+Result<void> write_camera_video(const std::filesystem::path& path, std::span<const CameraImage> frames, double fps = 10);
 
 }  // namespace ramanbench::instruments
