@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "camera_test_support.hpp"
+#include "ramanbench/instruments/camera_discovery.hpp"
 #include "ramanbench/instruments/spectrometer.hpp"
 #include "ramanbench/spectra/atomic_file.hpp"
 #include "ramanbench/test_support.hpp"
@@ -300,4 +301,21 @@ TEST(CameraCalibrationFile, TheShippedExampleParses) {
   ASSERT_TRUE(c) << c.error().what();
   EXPECT_EQ(c->device, "/dev/video0");
   EXPECT_GE(c->wavelength_coeffs.size(), 2u);
+}
+
+TEST(CameraDiscovery, ListsVideoNodesWithTheirSysfsNames) {
+  test::TempDir root;
+  std::filesystem::create_directories(root / "dev");
+  std::filesystem::create_directories(root / "sys/class/video4linux/video3");
+  std::ofstream(root / "dev/video3") << "";         // a plain file: not a V4L2 node
+  std::ofstream(root / "dev/videoX") << "";         // not videoN
+  std::ofstream(root / "dev/video") << "";
+  std::ofstream(root / "sys/class/video4linux/video3/name") << "HD USB Camera\n";
+  auto list = discover_cameras(root / "dev", root / "sys");
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0].kind, "camera");
+  EXPECT_EQ(list[0].uri, "camera://" + (root / "dev/video3").string());
+  EXPECT_EQ(list[0].name, "HD USB Camera");
+  EXPECT_NE(list[0].detail.find("not a V4L2 device"), std::string::npos) << list[0].detail;
+  EXPECT_TRUE(discover_cameras(root / "nothing", root / "sys").empty());
 }

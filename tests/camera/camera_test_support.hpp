@@ -47,7 +47,6 @@ inline std::unique_ptr<SimRig> make_rig(instruments::SimCameraOptics optics, ins
   auto cal = calibration ? *calibration : src->matching_calibration(25);
   cal.exposure_us = 20000;
   instruments::CameraSpectrometerOptions o;
-  o.clock = &rig->clock;
   auto s = instruments::CameraSpectrometer::open(std::move(src), cal, o);
   EXPECT_TRUE(s) << s.error().what();
   if (s) rig->spectrometer = std::move(*s);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 
 namespace ramanbench::instruments {
@@ -56,6 +57,7 @@ Result<std::unique_ptr<CameraSpectrometer>> CameraSpectrometer::open(std::unique
       self.achieved_exposure_us_ = self.calibration_.exposure_us;  // files: what they were taken with
     }
   } else if (auto a = self.source_->set_exposure(Microseconds(20000)); a) {
+    // No exposure in the calibration: a defined manual exposure rather than the driver's auto.
     self.exposure_settable_ = true;
     self.requested_ = Microseconds(20000);
     self.achieved_exposure_us_ = a->achieved;
@@ -64,13 +66,11 @@ Result<std::unique_ptr<CameraSpectrometer>> CameraSpectrometer::open(std::unique
     if (auto g = self.source_->set_gain(*self.calibration_.gain); g) self.achieved_gain_ = g->achieved;
   }
   self.pending_drops_ = self.exposure_settable_ ? std::max(self.source_->queued_frames(), 0) : 0;
-  if (self.identity_.model.empty()) {
-    self.identity_ = self.options_.identity;
-    if (self.identity_.vendor.empty()) self.identity_.vendor = "camera (" + self.source_->backend() + ")";
-    if (self.identity_.model.empty()) self.identity_.model = self.calibration_.name;
-    if (self.identity_.serial.empty()) self.identity_.serial = self.source_->describe();
-    if (self.identity_.firmware.empty()) self.identity_.firmware = self.source_->backend();
-  }
+  self.identity_ = self.options_.identity;
+  if (self.identity_.vendor.empty()) self.identity_.vendor = "camera (" + self.source_->backend() + ")";
+  if (self.identity_.model.empty()) self.identity_.model = self.calibration_.name;
+  if (self.identity_.serial.empty()) self.identity_.serial = self.source_->describe();
+  if (self.identity_.firmware.empty()) self.identity_.firmware = self.source_->backend();
   return s;
 }
 
@@ -92,18 +92,16 @@ Result<void> CameraSpectrometer::set_integration(Microseconds integration) {
   auto a = source_->set_exposure(integration);
   if (!a) {
     if (a.error().code != Errc::unsupported) return tl::unexpected(a.error());
-    // Files and fixed cameras: the frames keep the exposure they were taken with.
-    if (!calibration_.exposure_us && !achieved_exposure_us_) achieved_exposure_us_.reset();
-    const auto fixed = achieved_exposure_us_ ? *achieved_exposure_us_ : static_cast<double>(integration.count());
-    if (std::fabs(fixed - static_cast<double>(integration.count())) > 0.5) {
+    // Files: the frames keep the exposure they were taken with (the calibration's exposure_us,
+    // when it says); the request is recorded and the difference noted once.
+    if (achieved_exposure_us_ && std::fabs(*achieved_exposure_us_ - static_cast<double>(integration.count())) > 0.5) {
       const auto note = fmt::format("exposure requested {} us; the source has a fixed exposure of {} us",
-                                    integration.count(), fixed);
+                                    integration.count(), *achieved_exposure_us_);
       if (std::find(notes_.begin(), notes_.end(), note) == notes_.end()) {
         notes_.push_back(note);
         std::fprintf(stderr, "ramanbench: %s: %s\n", source_->describe().c_str(), note.c_str());
       }
     }
-    if (!achieved_exposure_us_) achieved_exposure_us_ = static_cast<double>(integration.count());
     return {};
   }
   achieved_exposure_us_ = a->achieved;

@@ -14,7 +14,6 @@
 
 #include "ramanbench/instruments/camera_calibration.hpp"
 #include "ramanbench/instruments/camera_frame.hpp"
-#include "ramanbench/instruments/clock.hpp"
 #include "ramanbench/instruments/spectrometer.hpp"
 #include "ramanbench/spectra/xaxis_calibration.hpp"
 
@@ -37,7 +36,6 @@ Result<std::vector<double>> average_band(std::span<const CameraImage> frames, co
 struct CameraSpectrometerOptions {
   std::chrono::milliseconds frame_timeout{2000};  // beyond the exposure, per frame
   int min_dropped_after_change = 4;               // V4L2 queues frames taken with old settings
-  Clock* clock = nullptr;                         // timestamps; null = the steady clock
   SpectrometerIdentity identity;                  // vendor/model/serial; filled from the source if empty
 };
 
