@@ -38,6 +38,8 @@ Result<std::unique_ptr<CameraSpectrometer>> CameraSpectrometer::open(std::unique
   std::unique_ptr<CameraSpectrometer> s(new CameraSpectrometer(std::move(source), std::move(calibration), std::move(options)));
   auto& self = *s;
   self.notes_ = self.source_->setting_notes();
+  // Drivers round or ignore settings they cannot do; say so once, the metadata keeps them too.
+  for (const auto& n : self.notes_) std::fprintf(stderr, "ramanbench: %s: %s\n", self.source_->describe().c_str(), n.c_str());
   // The first frame fixes the pixel count and proves the source delivers at all.
   auto first = self.source_->grab(self.options_.frame_timeout);
   if (!first) return tl::unexpected(first.error());
