@@ -87,6 +87,7 @@ class VideoCaptureSource final : public FrameSource {
   Result<CameraImage> grab(std::chrono::milliseconds /*timeout*/) override {
     // V4L2 reads wait in select() with OpenCV's own bounded timeout (10 s by default); file
     // reads never block. Either way a read that gives nothing is an error, never a hang.
+    // (OPENCV_VIDEOIO_V4L_SELECT_TIMEOUT, in seconds, sets OpenCV's bound for a whole process.)
     if (!cap_.isOpened()) return fail(Errc::device, describe() + ": not open");
     cv::Mat m;
     bool ok = false;
