@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "ramanbench/instruments/camera_discovery.hpp"
 #include "ramanbench/instruments/discovery.hpp"
 #include "ramanbench/instruments/power_meter_hid.hpp"
 
@@ -35,6 +36,10 @@ int run_devices(const DevicesArgs& a) {
   print_section("HID devices", instruments::discover_hid_devices());
   print_section("HID power meters", instruments::discover_power_meters());
   print_section("serial ports", instruments::discover_serial_ports());
+  if (const auto cameras = instruments::discover_cameras(); cameras.empty())
+    fmt::print("cameras (V4L2):\n  (none: no /dev/video* capture device)\n");
+  else
+    print_section("cameras (V4L2)", cameras);
   std::vector<instruments::DiscoveredDevice> configured;
   auto dirs = a.config_dirs;
   if (dirs.empty()) {
@@ -49,6 +54,8 @@ int run_devices(const DevicesArgs& a) {
   fmt::print("simulated spectrometers: sim:usb2000plus, sim:usb4000, sim:wasatch-785 (?sample=polystyrene|cyclohexane|"
              "silicon|rb-film&laser=NM:MW|off)\n");
   fmt::print("simulated power meter: sim:power-meter (?coupling=F&offset_mw=X&noise_mw=S&laser=NM:MW|off)\n");
+  fmt::print("camera spectrometers: camera://INDEX or camera:///dev/videoN, camera-file://PATTERN_OR_VIDEO "
+             "(?calibration=FILE), sim:camera (?sample=...&laser=NM:MW|off&lamp=neon)\n");
   return 0;
 }
 

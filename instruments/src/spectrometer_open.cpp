@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "ramanbench/instruments/camera_spectrometer.hpp"
 #include "ramanbench/instruments/discovery.hpp"
 #include "ramanbench/instruments/ocean_spectrometer.hpp"
 #include "ramanbench/instruments/sim_spectro_device.hpp"
@@ -47,6 +48,11 @@ class UnplugAfter final : public Spectrometer {
 }  // namespace
 
 Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, const SpectrometerOpenOptions& options) {
+  if (is_camera_uri(text)) {  // camera://, camera-file://, sim:camera (camera_open.cpp)
+    auto cam = open_camera_spectrometer(text, options);
+    if (!cam) return tl::unexpected(cam.error());
+    return std::unique_ptr<Spectrometer>(std::move(*cam));
+  }
   auto uri = parse_spectrometer_uri(text);
   if (!uri) return tl::unexpected(uri.error());
   if (uri->kind == SpectrometerUri::Kind::usb) {

@@ -11,6 +11,7 @@
 #include <stop_token>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "ramanbench/spectra/error.hpp"
@@ -105,6 +106,10 @@ class Spectrometer {
   // Counters of bad frames dropped (short, bad sync, wrong length) since open.
   [[nodiscard]] virtual std::uint64_t bad_frames() const = 0;
 
+  // Driver-specific settings for the spectrum metadata (key, value), e.g. a camera's achieved
+  // exposure and gain; to_spectrum copies them into meta.extra.
+  [[nodiscard]] virtual std::vector<std::pair<std::string, std::string>> settings_metadata() const { return {}; }
+
   [[nodiscard]] std::vector<double> wavelengths_nm() const;
 };
 
@@ -118,6 +123,8 @@ struct SpectrometerOpenOptions {
 
 // usb://VID:PID[?serial=S] (Ocean or Wasatch by the model table), sim:usb2000plus,
 // sim:usb4000, sim:wasatch-785 with ?sample=NAME and &laser=NM:MW | off.
+// Camera spectrometers: camera://0, camera:///dev/video0, camera-file://PATTERN (each with
+// ?calibration=FILE) and sim:camera (camera_spectrometer.hpp).
 Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view uri, const SpectrometerOpenOptions& options = {});
 
 }  // namespace ramanbench::instruments
