@@ -340,3 +340,104 @@ TEST(BatchRunner, SimulatedSpectrometerSetUpForAnotherExcitation) {
   ASSERT_FALSE(u);
   EXPECT_NE(u.error().message.find("unplug_after"), std::string::npos) << u.error().message;
 }
+
+// Issue 9's batch: a simulated power meter named in the plan follows the laser through the
+// runner's own coupling, and every spectrum's metadata carries the power at the sample.
+TEST(BatchRunner, PlanPowerMeterRecordsThePowerAtTheSampleInEverySpectrum) {
+  TcpLaser laser;
+  test::TempDir dir;
+  std::string text = plan_text(laser.uri, "sim:usb2000plus?sample=polystyrene", 3);
+  const std::string meter = "power_meter = \"sim:power-meter?coupling=0.4&offset_mw=0.2&noise_mw=0.05&seed=5\"\n";
+  text.insert(text.find("spectrometer = "), meter);
+  auto plan = load(text);
+  ASSERT_EQ(plan.instruments.power_meter_uri, "sim:power-meter?coupling=0.4&offset_mw=0.2&noise_mw=0.05&seed=5");
+  auto rep = run_plan(plan, options(dir.path()));
+  ASSERT_TRUE(rep) << rep.error().message;
+  ASSERT_EQ(rep->outcome, RunOutcome::completed) << rep->reason;
+  auto rows = read_summary(dir / "summary.csv");
+  ASSERT_TRUE(rows);
+  ASSERT_EQ(rows->size(), 3u);
+  for (const auto& r : *rows) {
+    ASSERT_TRUE(r.power_at_sample_mw) << r.file;
+    // 0.4 x the 60 mW emitted + 0.2 mW offset, within the noise and the 0.1 mW register step.
+    EXPECT_NEAR(*r.power_at_sample_mw, 0.4 * 60 + 0.2, 0.3) << r.file;
+    auto j = nlohmann::json::parse(*read_file(dir / (r.file + ".json")));
+    const auto& extra = j.at("metadata").at("extra");
+    ASSERT_TRUE(extra.contains("power_at_sample_mw")) << j.dump();
+    EXPECT_NEAR(std::stod(extra.at("power_at_sample_mw").get<std::string>()), *r.power_at_sample_mw, 1e-9);
+  }
+  EXPECT_FALSE(laser.server.emission_enable());
+}
+
+TEST(BatchRunner, PlanPowerMeterRegulatesToATargetAtTheSample) {
+  TcpLaser laser;
+  test::TempDir dir;
+  std::string text = plan_text(laser.uri, "sim:usb2000plus?sample=polystyrene", 2, "target_power_at_sample_mw = 15\n");
+  text.insert(text.find("spectrometer = "), "power_meter = \"sim:power-meter?coupling=0.5&noise_mw=0.02&seed=2\"\n");
+  auto rep = run_plan(load(text), options(dir.path()));
+  ASSERT_TRUE(rep) << rep.error().message;
+  ASSERT_EQ(rep->outcome, RunOutcome::completed) << rep->reason;
+  auto rows = read_summary(dir / "summary.csv");
+  ASSERT_TRUE(rows);
+  for (const auto& r : *rows) {
+    ASSERT_TRUE(r.power_at_sample_mw);
+    EXPECT_NEAR(*r.power_at_sample_mw, 15, 15 * 0.01 + 0.1) << r.file;
+    EXPECT_NEAR(r.power_mw, 30, 1.0) << r.file;  // coupling 0.5: the set-point doubles the target
+  }
+}
+
+TEST(BatchRunner, BadPowerMeterUriFailsBeforeAnythingMoves) {
+  TcpLaser laser;
+  test::TempDir dir;
+  std::string text = plan_text(laser.uri, "sim:usb2000plus?sample=polystyrene", 1);
+  text.insert(text.find("spectrometer = "), "power_meter = \"sim:power-meter?coupling=7\"\n");
+  auto rep = run_plan(load(text), options(dir.path()));
+  ASSERT_FALSE(rep);
+  EXPECT_NE(rep.error().message.find("power meter 'sim:power-meter?coupling=7'"), std::string::npos) << rep.error().message;
+  EXPECT_FALSE(laser.server.emission_enable());
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.csv"));
+}
+
+#include "ramanbench/core/series/series_writer.hpp"
+
+// Series mode from a plan: each step streams its exposures into one file, every frame kept,
+// with the laser's wavelength and power in the file's metadata.
+TEST(BatchRunner, SeriesModeStreamsEachStepIntoOneFile) {
+  TcpLaser laser;
+  test::TempDir dir;
+  std::string text = plan_text(laser.uri, "sim:usb2000plus?sample=polystyrene", 2, "series_frames = 300\naccumulations = 1\nintegration_ms = 1\n");
+  for (const char* fmt_name : {"h5", "csv"}) {
+    std::string t = text;
+    if (std::string(fmt_name) == "csv") t.insert(t.find("series_frames"), "series_format = \"csv\"\n");
+    const auto out = dir.path() / fmt_name;
+    auto rep = run_plan(load(t), options(out));
+    ASSERT_TRUE(rep) << rep.error().message;
+    ASSERT_EQ(rep->outcome, RunOutcome::completed) << rep->reason;
+    auto rows = read_summary(out / "summary.csv");
+    ASSERT_TRUE(rows);
+    ASSERT_EQ(rows->size(), 2u);
+    for (const auto& r : *rows) {
+      ASSERT_EQ(r.files.size(), 1u);
+      auto s = core::series::read_series(out / r.files.front());
+      ASSERT_TRUE(s) << s.error().message;
+      EXPECT_EQ(s->frames(), 300u) << r.file;
+      for (std::size_t i = 0; i < s->seq.size(); ++i) ASSERT_EQ(s->seq[i], i) << "frame dropped in " << r.file;
+      ASSERT_TRUE(s->meta.excitation_nm);
+      EXPECT_NEAR(*s->meta.excitation_nm, 785, 0.05);
+      ASSERT_TRUE(s->meta.power_mw);
+      EXPECT_NEAR(*s->meta.power_mw, 60, 1.2);
+      EXPECT_NEAR(s->meta.integration_ms, 1.0, 1e-9);
+    }
+  }
+  EXPECT_FALSE(laser.server.emission_enable());
+}
+
+TEST(BatchRunner, SeriesModeNeedsSingleExposures) {
+  auto p = load_plan_text(plan_text("sim:laser", "sim:usb2000plus", 1, "series_frames = 10\naccumulations = 4\n"), "s.toml");
+  ASSERT_FALSE(p);
+  EXPECT_NE(p.error().message.find("series_frames"), std::string::npos) << p.error().message;
+  auto q = load_plan_text(plan_text("sim:laser", "sim:usb2000plus", 1, "series_frames = 10\nseries_format = \"xls\"\n"), "s.toml");
+  ASSERT_FALSE(q);
+  EXPECT_NE(q.error().message.find("s.toml:"), std::string::npos) << q.error().message;
+  EXPECT_NE(q.error().message.find("series_format"), std::string::npos) << q.error().message;
+}

@@ -209,11 +209,14 @@ Result<AcquisitionSettings> read_acquisition(const ConfigTable& t) {
 }
 
 Result<Instruments> read_instruments(const ConfigTable& t, const std::string& file) {
-  if (auto ok = t.allow_only({"laser", "spectrometer", "spectrometers"}); !ok) return tl::unexpected(ok.error());
+  if (auto ok = t.allow_only({"laser", "spectrometer", "spectrometers", "power_meter"}); !ok) return tl::unexpected(ok.error());
   Instruments in;
   auto laser = t.required_string("laser");
   if (!laser) return tl::unexpected(laser.error());
   in.laser_uri = *laser;
+  auto meter = t.string_or("power_meter", "");
+  if (!meter) return tl::unexpected(meter.error());
+  in.power_meter_uri = *meter;
   auto ranges = t.table_array("spectrometers");
   if (!ranges) return tl::unexpected(ranges.error());
   for (const auto& r : *ranges) {
@@ -348,7 +351,7 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
   for (std::size_t i = 0; i < samples->size(); ++i) {
     const auto& t = (*samples)[i];
     if (auto ok = t.allow_only({"name", "spectrometer", "excitation_nm", "power_mw", "target_power_at_sample_mw",
-                                "repeats", "integration_ms", "accumulations"});
+                                "repeats", "integration_ms", "accumulations", "series_frames", "series_format"});
         !ok)
       return tl::unexpected(ok.error());
     Sample s;
@@ -418,6 +421,18 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
       if (!acc) return tl::unexpected(acc.error());
       s.accumulations = *acc;
     }
+    if (t.has("series_frames")) {
+      auto n = int_in(t, "series_frames", 1, 1, 10000000);
+      if (!n) return tl::unexpected(n.error());
+      s.series_frames = *n;
+      if (s.accumulations.value_or(plan.acquisition.accumulations) != 1)
+        return tl::unexpected(t.error_at("series_frames", "records single exposures: accumulations must be 1"));
+    }
+    auto sfmt = t.string_or("series_format", "h5");
+    if (!sfmt) return tl::unexpected(sfmt.error());
+    if (*sfmt != "h5" && *sfmt != "csv")
+      return tl::unexpected(t.error_at("series_format", fmt::format("'{}': \"h5\" (HDF5) or \"csv\"", *sfmt)));
+    s.series_format = *sfmt;
     total += s.excitations.size() * static_cast<std::size_t>(s.repeats);
     plan.samples.push_back(std::move(s));
   }

@@ -20,7 +20,9 @@
 #include "ramanbench/core/chart.hpp"
 #include "ramanbench/core/laser_worker.hpp"
 #include "ramanbench/core/processing_outputs.hpp"
+#include "ramanbench/core/series/run_series.hpp"
 #include "ramanbench/instruments/laser_factory.hpp"
+#include "ramanbench/instruments/power_meter.hpp"
 #include "ramanbench/instruments/spectrometer.hpp"
 #include "ramanbench/spectra/atomic_file.hpp"
 #include "ramanbench/spectra/jcamp_format.hpp"
@@ -103,6 +105,10 @@ struct Runner {
   std::unique_ptr<LaserWorker> worker;
   std::unique_ptr<LaserControl> laser;
   std::map<std::string, std::unique_ptr<instruments::Spectrometer>> spectrometers;
+  // Power at the sample: the front end's reader, else the plan's power meter (which follows
+  // the laser when simulated).
+  std::shared_ptr<instruments::PowerMeter> meter;
+  std::function<Result<double>()> power_reader;
   std::map<std::string, std::vector<double>> darks;  // by spectrometer + integration + accumulations
   std::unique_ptr<Journal> journal;
   std::map<std::size_t, SummaryRow> done;
@@ -115,7 +121,26 @@ struct Runner {
   Clock::time_point last_sync = Clock::now();
   std::string step_text;
 
-  Runner(Plan p, const RunOptions& o) : plan(std::move(p)), opt(o) {}
+  Runner(Plan p, const RunOptions& o) : plan(std::move(p)), opt(o), power_reader(o.power_at_sample_mw) {}
+
+  Result<void> open_power_meter() {
+    if (power_reader || plan.instruments.power_meter_uri.empty()) return {};
+    instruments::PowerMeterOpenOptions po;
+    LaserWorker* w = worker.get();
+    po.laser = [w] {
+      const auto s = w->snapshot();
+      instruments::LaserIllumination ill;
+      ill.emitting = s->status.state == LaserState::emitting;
+      ill.power_mw = s->status.actual_power_mw.value_or(0);
+      ill.wavelength_nm = s->status.actual_wavelength_nm.value_or(0);
+      return ill;
+    };
+    auto m = instruments::open_power_meter(plan.instruments.power_meter_uri, po);
+    if (!m) return fail(m.error().code, fmt::format("power meter '{}': {}", plan.instruments.power_meter_uri, m.error().message));
+    meter = std::move(*m);
+    power_reader = instruments::power_at_sample_reader(meter);
+    return {};
+  }
 
   void log(const std::string& line) const {
     if (opt.on_log) opt.on_log(line);
@@ -284,6 +309,10 @@ struct Runner {
     if (std::abs(wavelength_nm - set_wavelength_nm) > 1e-9) {
       if (auto r = laser->command(LaserCommandKind::set_wavelength_nm, wavelength_nm); !r)
         return fail(r.error().code, fmt::format("set wavelength {:.3f} nm: {}", wavelength_nm, r.error().message));
+      // The meter's calibration factor follows the wavelength (optical profile).
+      if (meter && meter->profile() == instruments::PowerMeterProfile::optical)
+        if (auto r = meter->set_wavelength_nm(wavelength_nm); !r)
+          return fail(r.error().code, fmt::format("power meter at {:.3f} nm: {}", wavelength_nm, r.error().message));
       set_wavelength_nm = wavelength_nm;
       changed = true;
     }
@@ -320,11 +349,11 @@ struct Runner {
 
   // Proportional regulation of the set-point until the meter reads the target.
   Result<void> regulate(const Sample& s, double wavelength_nm) {
-    if (!s.target_power_at_sample_mw || !opt.power_at_sample_mw) return {};
+    if (!s.target_power_at_sample_mw || !power_reader) return {};
     const double target = *s.target_power_at_sample_mw;
     const double max_mw = laser->snapshot()->identity.max_power_mw;
     for (int i = 0; i < opt.regulation_max_steps; ++i) {
-      auto m = opt.power_at_sample_mw();
+      auto m = power_reader();
       if (!m) return fail(m.error().code, fmt::format("power meter: {}", m.error().message));
       if (std::abs(*m - target) <= opt.regulation_tolerance_rel * target) return {};
       if (!(*m > 0)) return fail(Errc::device, fmt::format("power meter reads {} mW at a {:.3f} mW set-point: no light at the sample", *m, set_power_mw));
@@ -335,7 +364,7 @@ struct Runner {
       auto r = set_laser(wavelength_nm, next);
       if (!r) return tl::unexpected(r.error());
     }
-    auto m = opt.power_at_sample_mw();
+    auto m = power_reader();
     if (m && std::abs(*m - target) <= opt.regulation_tolerance_rel * target) return {};
     return fail(Errc::numerical, fmt::format("power at the sample did not reach {:.3f} mW within {} steps (last {:.3f} mW)",
                                              target, opt.regulation_max_steps, m ? *m : 0.0));
@@ -407,7 +436,7 @@ struct Runner {
       dark = *d;
     }
     progress(label + ": laser");
-    const double power = set_power_mw > 0 && s.target_power_at_sample_mw && opt.power_at_sample_mw &&
+    const double power = set_power_mw > 0 && s.target_power_at_sample_mw && power_reader &&
                                  std::abs(set_wavelength_nm - ex.wavelength_nm) < 1e-9
                              ? set_power_mw  // keep the regulated set-point between repeats
                              : ex.power_mw;
@@ -421,11 +450,12 @@ struct Runner {
       }
     }
     std::optional<double> at_sample;
-    if (opt.power_at_sample_mw) {
-      auto m = opt.power_at_sample_mw();
+    if (power_reader) {
+      auto m = power_reader();
       if (!m) return fail(m.error().code, fmt::format("power meter: {}", m.error().message));
       at_sample = *m;
     }
+    if (s.series_frames) return take_series(step, **dev, uri, integration_ms, at_sample);
     progress(label + ": acquiring");
     const auto before = laser->snapshot();
     auto frame = acquire(**dev, uri);
@@ -484,6 +514,47 @@ struct Runner {
     StepFiles files(opt.out_dir);
     if (auto w = write(step, spectrum, dark, files, row); !w) return tl::unexpected(w.error());
     row.files = files.names();
+    return row;
+  }
+
+  // Series mode: the laser is set and settled; the recorder streams every exposure to one file.
+  Result<SummaryRow> take_series(const Step& step, instruments::Spectrometer& dev, const std::string& uri,
+                                 double integration_ms, std::optional<double> at_sample) {
+    const auto& s = plan.samples[step.sample];
+    const auto& ex = s.excitations[step.excitation];
+    const std::string name = step.stem + (s.series_format == "csv" ? ".series.csv" : ".h5");
+    const fs::path path = opt.out_dir / name;
+    std::error_code ec;
+    fs::remove(path, ec);  // a series a crash cut short is taken again whole
+    progress(fmt::format("{} {:.2f} nm repeat {}/{}: series of {}", s.name, ex.wavelength_nm, step.repeat, s.repeats,
+                         *s.series_frames));
+    series::SeriesOptions so;
+    so.frames = static_cast<std::uint64_t>(*s.series_frames);
+    so.integration = std::chrono::microseconds(static_cast<long long>(std::llround(integration_ms * 1000)));
+    so.out = path;
+    const auto before = laser->snapshot();
+    so.excitation_nm = before->status.actual_wavelength_nm.value_or(ex.wavelength_nm);
+    so.power_mw = before->status.actual_power_mw.value_or(set_power_mw);
+    auto rep = series::run_series(dev, so, opt.stop);
+    if (!rep) return fail(rep.error().code, fmt::format("{}: {}", step.stem, rep.error().message));
+    if (auto c = check_emitting(); !c) return tl::unexpected(c.error());
+    if (rep->stats.overflowed())
+      log(fmt::format("warning: {}: series dropped {} of {} frames (ring overflow)", step.stem, rep->stats.frames_dropped,
+                      rep->stats.frames_acquired));
+    log(fmt::format("{}: {} frames in {:.2f} s -> {}", step.stem, rep->stats.frames_written,
+                    std::chrono::duration<double>(rep->elapsed).count(), name));
+    SummaryRow row;
+    row.step = step.index;
+    row.sample = s.name;
+    row.excitation_nm = ex.wavelength_nm;
+    row.repeat = step.repeat;
+    row.file = step.stem;
+    row.files = {name};
+    row.integration_ms = integration_ms;
+    row.accumulations = 1;
+    row.power_mw = set_power_mw;
+    row.power_at_sample_mw = at_sample;
+    row.spectrometer = dev.identity().model + " " + dev.identity().serial + " (" + uri + ")";
     return row;
   }
 
@@ -548,6 +619,7 @@ struct Runner {
   Result<RunReport> run() {
     report.planned = 0;
     if (auto l = open_laser(); !l) return tl::unexpected(l.error());
+    if (auto m = open_power_meter(); !m) return tl::unexpected(m.error());
     if (auto c = check_reachable(plan, worker->snapshot()->identity); !c) return tl::unexpected(c.error());
     steps = plan_steps(plan);
     report.planned = steps.size();

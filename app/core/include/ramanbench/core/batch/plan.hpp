@@ -41,6 +41,7 @@ struct SpectrometerChoice {
 struct Instruments {
   std::string laser_uri;
   std::vector<SpectrometerChoice> spectrometers;  // never empty after loading
+  std::string power_meter_uri;  // optional: hid://20ce:0011, sim:power-meter?...; power at the sample
 };
 
 struct AcquisitionSettings {
@@ -78,6 +79,10 @@ struct Sample {
   int repeats = 1;
   std::optional<double> integration_ms;  // overrides acquisition.integration_ms
   std::optional<int> accumulations;
+  // Series mode: each (excitation, repeat) step records this many back-to-back exposures into
+  // one file (STEM.h5, or STEM.series.csv) through the series recorder, instead of one spectrum.
+  std::optional<int> series_frames;
+  std::string series_format = "h5";  // "h5" or "csv"
   PlanLocation where;
   PlanLocation power_where;
 };
