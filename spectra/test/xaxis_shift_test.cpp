@@ -21,7 +21,7 @@ namespace {
 std::filesystem::path assets_dir() {
   if (const char* env = std::getenv("RAMANBENCH_ASSETS_DIR")) return env;
   if (std::filesystem::is_directory("../../assets/calibration")) return "../../assets";
-  return std::filesystem::path(__FILE__).parent_path() / "../../assets";
+  return ramanbench::test::source_assets_dir();
 }
 
 const std::vector<ReferenceStandard>& standards() {

@@ -20,7 +20,7 @@ namespace {
 std::filesystem::path assets_dir() {
   if (const char* env = std::getenv("RAMANBENCH_ASSETS_DIR")) return env;
   if (std::filesystem::is_directory("../../assets/calibration")) return "../../assets";
-  return std::filesystem::path(__FILE__).parent_path() / "../../assets";
+  return ramanbench::test::source_assets_dir();
 }
 
 std::vector<EmissionLine> neon() {

@@ -7,11 +7,12 @@
 
 #include "ramanbench/calibration/cascade.hpp"
 #include "ramanbench/calibration/sil.hpp"
+#include "ramanbench/test_support.hpp"
 
 namespace {
 using namespace ramanbench::calibration;
 
-const std::filesystem::path k_assets = std::filesystem::path(__FILE__).parent_path() / "../../assets";
+const std::filesystem::path k_assets = ramanbench::test::source_assets_dir();
 
 const Scenario& butterfly() {
   static const Scenario s = *read_scenario(k_assets / "scenarios/butterfly_drive0708.toml");

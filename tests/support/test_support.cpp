@@ -17,6 +17,8 @@ std::optional<std::filesystem::path> shared_dir() {
 
 std::filesystem::path test_data_dir() { return RAMANBENCH_TEST_DATA_DIR; }
 
+std::filesystem::path source_assets_dir() { return test_data_dir().parent_path().parent_path() / "assets"; }
+
 TempDir::TempDir() {
   std::random_device rd;
   path_ = std::filesystem::temp_directory_path() /

@@ -416,8 +416,10 @@ TEST(BatchRunner, SeriesModeStreamsEachStepIntoOneFile) {
     auto rows = read_summary(out / "summary.csv");
     ASSERT_TRUE(rows);
     ASSERT_EQ(rows->size(), 2u);
-    for (const auto& r : *rows) {
+    ASSERT_EQ(rep->spectra.size(), 2u);
+    for (const auto& r : rep->spectra) {
       ASSERT_EQ(r.files.size(), 1u);
+      EXPECT_EQ(r.files.front(), r.file + (std::string(fmt_name) == "csv" ? ".series.csv" : ".h5"));
       auto s = core::series::read_series(out / r.files.front());
       ASSERT_TRUE(s) << s.error().message;
       EXPECT_EQ(s->frames(), 300u) << r.file;
@@ -436,7 +438,7 @@ TEST(BatchRunner, SeriesModeNeedsSingleExposures) {
   auto p = load_plan_text(plan_text("sim:laser", "sim:usb2000plus", 1, "series_frames = 10\naccumulations = 4\n"), "s.toml");
   ASSERT_FALSE(p);
   EXPECT_NE(p.error().message.find("series_frames"), std::string::npos) << p.error().message;
-  auto q = load_plan_text(plan_text("sim:laser", "sim:usb2000plus", 1, "series_frames = 10\nseries_format = \"xls\"\n"), "s.toml");
+  auto q = load_plan_text(plan_text("sim:laser", "sim:usb2000plus", 1, "series_frames = 10\nseries_format = \"xls\"\naccumulations = 1\n"), "s.toml");
   ASSERT_FALSE(q);
   EXPECT_NE(q.error().message.find("s.toml:"), std::string::npos) << q.error().message;
   EXPECT_NE(q.error().message.find("series_format"), std::string::npos) << q.error().message;

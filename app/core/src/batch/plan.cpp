@@ -392,7 +392,7 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
     } else if (const auto v = power_node->value<double>()) {
       powers.assign(s.excitations.size(), *v);
     } else {
-      return tl::unexpected(t.error_at("power_mw", "must be a number (mW) or an array of them, one per excitation"));
+      return tl::unexpected(t.error_at("power_mw", "expected a number (mW) or an array of them, one per excitation"));
     }
     for (std::size_t k = 0; k < powers.size(); ++k) {
       if (!(powers[k] > 0 && powers[k] <= 10000))

@@ -13,6 +13,10 @@ std::optional<std::filesystem::path> shared_dir();
 // tests/data in the source tree (the data the project ships for its tests).
 std::filesystem::path test_data_dir();
 
+// assets/ in the source tree (standards, scenarios, profiles), found from tests/data so that
+// it does not depend on how the compiler spelt __FILE__.
+std::filesystem::path source_assets_dir();
+
 // A fresh folder under the system temp dir, removed with everything in it on destruction.
 class TempDir {
  public:
