@@ -26,6 +26,18 @@ ModbusLaser::ModbusLaser(std::unique_ptr<ModbusClient> client, DeviceProfile pro
 ModbusLaser::~ModbusLaser() { disconnect(); }
 
 Result<void> ModbusLaser::connect() {
+  // The link counts as lost only after three consecutive timeouts (instruments.md §3.8), so a
+  // first exchange that times out (a server still starting, a loaded host) closes the link,
+  // reopens it and tries again rather than failing the connect.
+  Result<void> last;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    last = connect_once();
+    if (last || last.error().code != Errc::timeout) return last;
+  }
+  return last;
+}
+
+Result<void> ModbusLaser::connect_once() {
   if (connected_) return {};
   if (auto c = client_->connect(); !c)
     return fail(Errc::device, fmt::format("{}: cannot connect: {} ({})", options_.name, to_string(c.error().failure), c.error().detail));
