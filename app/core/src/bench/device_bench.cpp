@@ -7,6 +7,7 @@
 
 #include "ramanbench/instruments/discovery.hpp"
 #include "ramanbench/instruments/laser_factory.hpp"
+#include "ramanbench/instruments/power_meter_hid.hpp"  // discover_power_meters
 #include "ramanbench/spectra/reference_standards.hpp"
 
 namespace ramanbench::core::bench {
@@ -32,7 +33,9 @@ std::vector<InstrumentEntry> simulators() {
   return {{"simulator", "sim:laser", "RBL-1 laser (simulated, Modbus register model)", "770..800 nm, 500 mW"},
           {"simulator", "sim:wasatch-785?sample=polystyrene", "Wasatch WP-785 (simulated)", "polystyrene sample"},
           {"simulator", "sim:usb4000?sample=cyclohexane", "Ocean USB4000 (simulated)", "cyclohexane sample"},
-          {"simulator", "sim:usb2000plus?sample=polystyrene", "Ocean USB2000+ (simulated)", "polystyrene sample"}};
+          {"simulator", "sim:usb2000plus?sample=polystyrene", "Ocean USB2000+ (simulated)", "polystyrene sample"},
+          {"simulator", "sim:power-meter?coupling=0.5&noise_mw=0.05",
+           "Mini-Circuits PWR-SEN-6GHS+ (simulated)", "power at the sample: half the laser's"}};
 }
 
 std::vector<InstrumentEntry> discover(const std::filesystem::path& profile_dir) {
@@ -41,6 +44,7 @@ std::vector<InstrumentEntry> discover(const std::filesystem::path& profile_dir) 
     for (const auto& d : found) out.push_back({d.kind, d.uri, d.name, d.detail});
   };
   add(instruments::discover_usb_spectrometers());
+  add(instruments::discover_power_meters());
   add(instruments::discover_serial_ports());
   if (!profile_dir.empty()) add(instruments::discover_configured(profile_dir));
   return out;
@@ -59,6 +63,7 @@ std::string results_line(const std::filesystem::path& dir) {
 
 DeviceKind device_kind(std::string_view uri) {
   if (starts_with(uri, "sim:laser") || starts_with(uri, "modbus-")) return DeviceKind::laser;
+  if (starts_with(uri, "sim:power-meter") || starts_with(uri, "hid://")) return DeviceKind::power_meter;
   return DeviceKind::spectrometer;
 }
 
@@ -102,15 +107,18 @@ LaserControlOptions laser_options(const DeviceBenchOptions& o) {
 
 DeviceBench::DeviceBench(DeviceBenchOptions options)
     : options_(std::move(options)), board_(options_.notify), laser_(board_, laser_options(options_)),
+      meter_(board_, PowerMeterWorkerOptions{
+                         options_.open_power_meter ? options_.open_power_meter : PowerMeterOpener(open_bench_power_meter),
+                         // The simulated sensor measures what the connected laser emits.
+                         [this] { return illumination(); }, 16}),
       spectrometer_(board_,
                     SpectrometerWorkerOptions{
                         options_.open_spectrometer ? options_.open_spectrometer : SpectrometerOpener(open_coupled),
                         // The simulated sample sees exactly what the connected laser emits.
-                        [this] {
-                          const auto l = laser_.light();
-                          return instruments::LaserIllumination{l.emitting, l.power_mw, l.wavelength_nm};
-                        },
-                        options_.notify, options_.integration_ms, options_.accumulations, options_.processing, 64}),
+                        [this] { return illumination(); },
+                        options_.notify,
+                        [this] { return meter_.power_at_sample_mw(options_.power_reading_max_age); },
+                        options_.integration_ms, options_.accumulations, options_.processing, 64}),
       calibration_(board_),
       batch_(make_batch_service(board_, BatchContext{options_.profile_dir, options_.reference_standards_json,
                                                      options_.batch_results_root,
@@ -125,6 +133,12 @@ DeviceBench::DeviceBench(DeviceBenchOptions options)
   });
   if (!options_.laser_uri.empty()) submit(cmd::Connect{options_.laser_uri});
   if (!options_.spectrometer_uri.empty()) submit(cmd::Connect{options_.spectrometer_uri});
+  if (!options_.power_meter_uri.empty()) submit(cmd::Connect{options_.power_meter_uri});
+}
+
+instruments::LaserIllumination DeviceBench::illumination() const {
+  const auto l = laser_.light();
+  return instruments::LaserIllumination{l.emitting, l.power_mw, l.wavelength_nm};
 }
 
 DeviceBench::~DeviceBench() {
@@ -147,12 +161,17 @@ PushResult DeviceBench::submit(UiCommand command) {
     return r;
   }
   if (const auto* c = std::get_if<cmd::Connect>(&command)) {
-    return device_kind(c->uri) == DeviceKind::laser ? laser_.submit(std::move(command))
-                                                    : spectrometer_.submit(std::move(command));
+    switch (device_kind(c->uri)) {
+      case DeviceKind::laser: return laser_.submit(std::move(command));
+      case DeviceKind::power_meter: return meter_.submit(std::move(command));
+      case DeviceKind::spectrometer: break;
+    }
+    return spectrometer_.submit(std::move(command));
   }
   if (holds<cmd::Disconnect>(command)) {
     const PushResult r = laser_.submit(command);
     spectrometer_.cancel_acquisition();
+    (void)meter_.submit(command);
     (void)spectrometer_.submit(std::move(command));
     return r;
   }
@@ -168,7 +187,9 @@ std::string DeviceBench::release_instruments(std::stop_token stop) {
     return st->device.laser.connection != Connection::connected &&
            st->device.laser.connection != Connection::connecting &&
            st->device.spectrometer.connection != Connection::connected &&
-           st->device.spectrometer.connection != Connection::connecting;
+           st->device.spectrometer.connection != Connection::connecting &&
+           st->device.power_meter.connection != Connection::connected &&
+           st->device.power_meter.connection != Connection::connecting;
   };
   // The batch thread waits here, never the frame loop; a disconnect takes one acquisition.
   const auto end = std::chrono::steady_clock::now() + 30s;

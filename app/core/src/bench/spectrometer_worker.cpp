@@ -7,6 +7,7 @@
 
 #include "ramanbench/core/bench/spectrum_processing.hpp"
 #include "ramanbench/spectra/formats.hpp"
+#include "ramanbench/spectra/metadata_fields.hpp"
 
 namespace ramanbench::core::bench {
 namespace {
@@ -187,6 +188,9 @@ void SpectrometerWorker::run(std::stop_token stop) {
       continue;
     }
 
+    // Read before the exposure, as the batch runner does, so it is the power the frame saw.
+    const std::optional<double> at_sample =
+        options_.power_at_sample ? options_.power_at_sample() : std::optional<double>{};
     std::stop_token acquisition;
     {
       std::lock_guard lock(acquisition_mutex_);
@@ -236,6 +240,7 @@ void SpectrometerWorker::run(std::stop_token stop) {
     snap->instrument = s.status.model;
     snap->timestamp_utc = frame->timestamp_utc;
     snap->acquired_s = board_.seconds_since_start();
+    snap->power_at_sample_mw = at_sample;
     if (auto p = process_spectrum(*snap, s.processing); !p) warn("processing: " + p.error().message);
 
     // What Save writes: x in nm, the device's metadata, the counts as shown (dark subtracted or not).
@@ -243,6 +248,7 @@ void SpectrometerWorker::run(std::stop_token stop) {
     out.y = snap->y;
     out.meta.excitation_nm = snap->excitation_nm;
     if (snap->dark_subtracted) out.meta.processing.push_back("dark subtracted (stored dark)");
+    if (at_sample) out.meta.extra["power_at_sample_mw"] = spectra::format_double(*at_sample);
     s.last_saved_form = std::move(out);
 
     const auto t = SteadyClock::now();

@@ -60,12 +60,27 @@ struct SpectrometerStatus {
   double achieved_rate_hz = 0;   // spectra per second actually acquired
 };
 
+// The power meter at the sample (sim:power-meter, hid://20ce:0011): its latest reading.
+struct PowerMeterStatus {
+  Connection connection = Connection::disconnected;
+  std::string uri;
+  std::string model;             // "Mini-Circuits PWR-SEN-6GHS+"
+  std::string serial;
+  std::optional<double> power_at_sample_mw;  // the latest good reading; empty before the first
+  std::string reading_timestamp_utc;         // when that reading arrived (ISO 8601)
+  double reading_s = 0;                      // the same moment on the bench clock
+  std::uint64_t readings = 0;                // good readings since connect
+  std::uint64_t bad_replies = 0;             // replies the driver rejected since open
+  std::string error;                         // the last read error as one line; cleared by a good reading
+};
+
 struct DeviceStatus {
   Connection connection = Connection::disconnected;  // connected while either instrument is
   std::string uri;                                   // the instruments' URIs, for the status line
   std::string error;             // last error as one line, empty when none
   LaserStatus laser;
   SpectrometerStatus spectrometer;
+  PowerMeterStatus power_meter;
   double last_contact_s = 0;     // worker clock of the last good exchange with the devices
 };
 
@@ -111,6 +126,7 @@ struct SpectrumSnapshot {
   bool baseline_converged = false;
   std::vector<double> baseline_convergence;  // relative change per iteration
   std::string processing_source;             // who computed baseline and peaks
+  std::optional<double> power_at_sample_mw;  // the meter's latest reading before the exposure began
 };
 
 // ---- calibration run, batch, log ----------------------------------------------------------

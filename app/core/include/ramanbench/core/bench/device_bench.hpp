@@ -1,11 +1,13 @@
 // DeviceBench: the operator GUI's BenchPort over the real instrument interfaces. A laser
 // (LaserControl -> LaserWorker -> LaserSource from open_laser) and a spectrometer
 // (SpectrometerWorker -> Spectrometer from open_spectrometer, coupled to that laser so a
-// simulated sample shows Raman only while the laser emits), the calibration engine and the
+// simulated sample shows Raman only while the laser emits), a power meter at the sample
+// (PowerMeterWorker, its simulated sensor following the same laser), the calibration engine and the
 // batch runner, each on its own thread. submit() only routes and try-pushes: safety commands
 // go to the laser first and also cut a running acquisition short.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -15,23 +17,28 @@
 #include "ramanbench/core/bench/batch_service.hpp"
 #include "ramanbench/core/bench/calibration_service.hpp"
 #include "ramanbench/core/bench/laser_control.hpp"
+#include "ramanbench/core/bench/power_meter_worker.hpp"
 #include "ramanbench/core/bench/spectrometer_worker.hpp"
 #include "ramanbench/core/bench/status_board.hpp"
 
 namespace ramanbench::core::bench {
 
-enum class DeviceKind { laser, spectrometer };
-// Which instrument a URI opens: sim:laser and modbus-* are lasers, usb:// and other sim:
-// models spectrometers.
+enum class DeviceKind { laser, spectrometer, power_meter };
+// Which instrument a URI opens: sim:laser and modbus-* are lasers, sim:power-meter and hid://
+// power meters, usb:// and other sim: models spectrometers.
 DeviceKind device_kind(std::string_view uri);
 
 struct DeviceBenchOptions {
   std::string laser_uri, spectrometer_uri;  // connected at start when not empty
+  std::string power_meter_uri;              // connected at start when not empty
   std::filesystem::path profile_dir;        // laser profiles (assets/devices)
   std::filesystem::path reference_standards_json;  // batch plans' [processing.xaxis] standards
   std::filesystem::path batch_results_root = "batch-results";
   LaserOpener open_laser;                   // default: instruments::open_laser
   SpectrometerOpener open_spectrometer;     // default: instruments::open_spectrometer, coupled to the laser
+  PowerMeterOpener open_power_meter;        // default: instruments::open_power_meter, following the laser
+  // A spectrum carries the meter's reading only if it is at most this old when the exposure starts.
+  std::chrono::milliseconds power_reading_max_age{2000};
   LaserWorkerOptions laser_worker;
   double integration_ms = 100;
   int accumulations = 1;
@@ -56,11 +63,13 @@ class DeviceBench final : public BenchPort {
 
  private:
   void run_control(std::stop_token stop);
-  std::string release_instruments(std::stop_token stop);  // for the batch runner: both disconnected, laser off
+  [[nodiscard]] instruments::LaserIllumination illumination() const;  // what the laser emits now
+  std::string release_instruments(std::stop_token stop);  // for the batch runner: all disconnected, laser off
 
   DeviceBenchOptions options_;
   StatusBoard board_;
   LaserControl laser_;
+  PowerMeterWorker meter_;  // before the spectrometer, whose thread asks it for the power at the sample
   SpectrometerWorker spectrometer_;
   CalibrationService calibration_;
   std::unique_ptr<BatchService> batch_;

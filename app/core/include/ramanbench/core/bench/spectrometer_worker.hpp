@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stop_token>
 #include <string_view>
 #include <thread>
@@ -26,6 +27,8 @@ struct SpectrometerWorkerOptions {
   SpectrometerOpener open;                        // required
   instruments::LaserIlluminationFn light;         // the coupled laser (wavelength 0 when none)
   std::function<void()> notify;                   // after each spectrum published
+  // The power at the sample (mW) just before an exposure; empty without a recent reading.
+  std::function<std::optional<double>()> power_at_sample;
   double integration_ms = 100;
   int accumulations = 1;
   ProcessingSettings processing;

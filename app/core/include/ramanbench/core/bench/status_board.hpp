@@ -59,6 +59,7 @@ class StatusBoard {
     else d.connection = Connection::disconnected;
     d.uri = d.laser.uri;
     if (!d.spectrometer.uri.empty()) d.uri += (d.uri.empty() ? "" : ", ") + d.spectrometer.uri;
+    if (!d.power_meter.uri.empty()) d.uri += (d.uri.empty() ? "" : ", ") + d.power_meter.uri;
   }
 
   static constexpr std::size_t k_log_lines = 200;
