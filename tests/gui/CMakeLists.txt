@@ -1,5 +1,5 @@
 # GUI tests beyond app/gui's own: the headless driver library every GUI test uses, the
-# no-blocking test over DeviceBench, the source check on app/gui's includes, and —
+# no-blocking and power-meter panel tests over DeviceBench, the source check on app/gui's includes, and —
 # when xvfb-run exists — render tests and the `ramanbench gui` smoke test under Xvfb (labels gui
 # and xvfb; app/gui's own headless tests also carry the module label gui, so `-LE xvfb` is the
 # way to skip only the Xvfb ones).
@@ -14,6 +14,13 @@ target_link_libraries(ramanbench_gui_no_blocking_test PRIVATE ramanbench_gui_tes
                       ramanbench_options GTest::gtest GTest::gtest_main)
 target_include_directories(ramanbench_gui_no_blocking_test PRIVATE ${CMAKE_SOURCE_DIR}/app/core/test)  # bench_fixtures.hpp
 gtest_discover_tests(ramanbench_gui_no_blocking_test PROPERTIES LABELS gui_headless DISCOVERY_TIMEOUT 60)
+
+# The Laser panel's "at sample" line over DeviceBench with a simulated power meter.
+add_executable(ramanbench_gui_power_meter_panel_test power_meter_panel_test.cpp)
+target_link_libraries(ramanbench_gui_power_meter_panel_test PRIVATE ramanbench_gui_test_driver ramanbench::core
+                      ramanbench_options GTest::gtest GTest::gtest_main)
+target_include_directories(ramanbench_gui_power_meter_panel_test PRIVATE ${CMAKE_SOURCE_DIR}/app/core/test)
+gtest_discover_tests(ramanbench_gui_power_meter_panel_test PROPERTIES LABELS gui_headless DISCOVERY_TIMEOUT 60)
 
 # app/gui must not include driver headers, GLFW or GL (DESIGN.md, gui.md §6).
 add_test(NAME gui.source_check

@@ -39,7 +39,7 @@ void emission_banner(const core::UiInputs& in, Commands& out) {
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   const float w = ImGui::GetContentRegionAvail().x;
   ImGui::GetWindowDrawList()->AddRectFilled(p0, {p0.x + w, p0.y + h}, k_banner_red);
-  track_rect("emission_banner", {p0.x, p0.y, p0.x + w, p0.y + h});
+  track_rect("emission_banner", {p0.x, p0.y, p0.x + w, p0.y + h, true, {}});
   const std::string text =
       l.state == core::LaserState::emitting
           ? fmt::format("LASER EMISSION ON, {:.0f} mW at {:.1f} nm", l.actual_power_mw, l.actual_wavelength_nm)

@@ -1,4 +1,5 @@
-// Instruments, Laser and Acquisition panels. Every edit becomes a command when it finishes
+// Instruments, Laser and Acquisition panels (the Laser panel also shows the power meter's
+// reading at the sample). Every edit becomes a command when it finishes
 // (IsItemDeactivatedAfterEdit or Enter), so a slider drag sends one command, not sixty.
 #include <fmt/format.h>
 
@@ -20,6 +21,16 @@ void connection_line(const char* what, core::Connection c, const std::string& ur
   }
 }
 
+// What the Laser panel says of the power meter beside the set-point; empty without a meter.
+std::string at_sample_text(const core::PowerMeterStatus& m) {
+  if (m.connection == core::Connection::disconnected) return "";
+  if (m.connection == core::Connection::connecting) return fmt::format("at sample: connecting to {}", m.uri);
+  if (m.connection == core::Connection::failed) return fmt::format("at sample: meter {} FAILED", m.uri);
+  if (!m.error.empty()) return fmt::format("at sample: meter error ({})", m.model);
+  if (!m.power_at_sample_mw) return fmt::format("at sample: no reading yet ({})", m.model);
+  return fmt::format("at sample: {:.2f} mW ({})", *m.power_at_sample_mw, m.model);
+}
+
 }  // namespace
 
 // One URI field for both instruments (the bench tells a laser URI from a spectrometer URI),
@@ -32,6 +43,14 @@ void instruments_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   if (button("Connect", "instruments/connect") || enter) out.emplace_back(core::cmd::Connect{s.uri});
   connection_line("Laser:       ", d.laser.connection, d.laser.uri, d.laser.model);
   connection_line("Spectrometer:", d.spectrometer.connection, d.spectrometer.uri, d.spectrometer.model);
+  connection_line("Power meter: ", d.power_meter.connection, d.power_meter.uri, d.power_meter.model);
+  track("instruments/power_meter");
+  if (d.power_meter.connection == core::Connection::connected) {
+    ImGui::SameLine();
+    if (d.power_meter.power_at_sample_mw)
+      ImGui::Text("%.3f mW at %s", *d.power_meter.power_at_sample_mw, d.power_meter.reading_timestamp_utc.c_str());
+    if (!d.power_meter.error.empty()) ImGui::TextColored(k_red, "Power meter: %s", d.power_meter.error.c_str());
+  }
   if (d.connection == core::Connection::connected && button("Disconnect all", "instruments/disconnect"))
     out.emplace_back(core::cmd::Disconnect{});
   ImGui::Text("Detector %.1f °C   last contact %.1f s ago", d.spectrometer.detector_temperature_c,
@@ -71,6 +90,10 @@ void laser_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   ImGui::SliderFloat("Power (mW)", &s.power_mw, 0.0f, static_cast<float>(l.max_power_mw), "%.1f");
   track("laser/power");
   if (ImGui::IsItemDeactivatedAfterEdit()) out.emplace_back(core::cmd::SetPower{static_cast<double>(s.power_mw)});
+  if (const auto at_sample = at_sample_text(in.device.power_meter); !at_sample.empty()) {
+    ImGui::SameLine();
+    track_text("laser/at_sample", at_sample);
+  }
   ImGui::Text("Actual: %.1f mW at %.3f nm   diode %.1f °C  TEC %.1f °C", l.actual_power_mw, l.actual_wavelength_nm,
               l.diode_temperature_c, l.tec_temperature_c);
   if (!l.has_watchdog && l.connection == core::Connection::connected)

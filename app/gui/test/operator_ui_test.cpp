@@ -199,3 +199,39 @@ TEST(OperatorUi, PeakLabelsFollowTheDisplayUnit) {
   h.driver.frames(1);
   EXPECT_EQ(h.state.display.peaks[0].label, "500");
 }
+
+TEST(OperatorUi, LaserPanelShowsThePowerAtTheSampleBesideTheSetPoint) {
+  Harness h;
+  h.driver.frames(2);
+  EXPECT_FALSE(h.driver.has_item("laser/at_sample"));  // no meter: nothing claims a reading
+  auto& m = h.status.device.power_meter;
+  m.connection = core::Connection::connected;
+  m.uri = "sim:power-meter?coupling=0.5";
+  m.model = "Mini-Circuits PWR-SEN-6GHS+";
+  h.driver.frames(2);
+  ASSERT_TRUE(h.driver.has_item("laser/at_sample"));
+  EXPECT_EQ(h.driver.item_rect("laser/at_sample").text, "at sample: no reading yet (Mini-Circuits PWR-SEN-6GHS+)");
+  m.power_at_sample_mw = 49.876;
+  h.driver.frames(2);
+  const auto r = h.driver.item_rect("laser/at_sample");
+  EXPECT_EQ(r.text, "at sample: 49.88 mW (Mini-Circuits PWR-SEN-6GHS+)");
+  // Beside the set-point: on the power slider's line, to its right.
+  const auto power = h.driver.item_rect("laser/power");
+  EXPECT_GT(r.x0, power.x1);
+  EXPECT_LT(r.y0, power.y1);
+  EXPECT_GT(r.y1, power.y0);
+  m.error = "power meter sim:power-meter: power reply byte 3 is 0x78 ('x'), not part of a dBm value";
+  h.driver.frames(2);
+  EXPECT_EQ(h.driver.item_rect("laser/at_sample").text, "at sample: meter error (Mini-Circuits PWR-SEN-6GHS+)");
+  // The Instruments panel lists the meter with its state.
+  EXPECT_TRUE(h.driver.has_item("instruments/power_meter"));
+}
+
+TEST(OperatorUi, APowerMeterUriConnectsFromTheInstrumentsPanel) {
+  Harness h;
+  h.status.instruments = {{"simulator", "sim:power-meter?coupling=0.5&noise_mw=0.05", "PWR-SEN-6GHS+ (simulated)", ""}};
+  h.driver.frames(2);
+  h.driver.click(h.driver.item_center("instruments/entry_0"));
+  ASSERT_EQ(h.count<cmd::Connect>(), 1);
+  EXPECT_EQ(std::get<cmd::Connect>(h.commands.back()).uri, "sim:power-meter?coupling=0.5&noise_mw=0.05");
+}

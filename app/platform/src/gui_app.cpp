@@ -45,6 +45,9 @@ int run_gui(const GuiOptions& o) {
   bo.spectrometer_uri = !o.spectrometer_uri.empty() ? o.spectrometer_uri
                         : o.sim                     ? "sim:wasatch-785?sample=polystyrene"
                                                     : "";
+  bo.power_meter_uri = !o.power_meter_uri.empty() ? o.power_meter_uri
+                       : o.sim                    ? "sim:power-meter?coupling=0.5&noise_mw=0.05"
+                                                  : "";
   bo.profile_dir = assets / "devices";
   bo.reference_standards_json = assets / "calibration" / "reference_standards.json";
   bo.integration_ms = std::clamp(static_cast<double>(state.integration_ms), 1.0, 60000.0);

@@ -13,6 +13,7 @@ namespace ramanbench::gui {
 struct ItemRect {
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   bool enabled = true;
+  std::string text;  // what a tracked text item shows (track_text), empty otherwise
   [[nodiscard]] float cx() const { return (x0 + x1) / 2; }
   [[nodiscard]] float cy() const { return (y0 + y1) / 2; }
 };
@@ -37,6 +38,9 @@ ItemLocator* item_locator();
 
 // Records the last ImGui item under `name` (needs an ImGui frame in progress).
 void track(std::string_view name);
+// Draws `text` as one line and records it under `name` with what it says, so a test can
+// read the line the operator sees (e.g. "laser/at_sample").
+void track_text(std::string_view name, std::string_view text);
 // Records an explicit rectangle (regions drawn on the draw list, e.g. "emission_banner").
 void track_rect(std::string_view name, ItemRect rect);
 
