@@ -91,7 +91,10 @@ void laser_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   track("laser/power");
   if (ImGui::IsItemDeactivatedAfterEdit()) out.emplace_back(core::cmd::SetPower{static_cast<double>(s.power_mw)});
   if (const auto at_sample = at_sample_text(in.device.power_meter); !at_sample.empty()) {
+    // Beside the set-point when the panel is wide enough, otherwise on the line under it:
+    // the reading is never clipped.
     ImGui::SameLine();
+    if (ImGui::CalcTextSize(at_sample.c_str()).x > ImGui::GetContentRegionAvail().x) ImGui::NewLine();
     track_text("laser/at_sample", at_sample);
   }
   ImGui::Text("Actual: %.1f mW at %.3f nm   diode %.1f °C  TEC %.1f °C", l.actual_power_mw, l.actual_wavelength_nm,
