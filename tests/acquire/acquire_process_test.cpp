@@ -269,6 +269,47 @@ TEST(AcquireProcess, DiskFullStopsTheRunKeepsWhatWasWrittenAndResumeCompletes) {
   check_outputs(out, repeats);
 }
 
+// The output folder turns read-only during the run (a read-only bind mount over it, as a
+// remounted or write-protected share would be): the next spectrum cannot be written, the run
+// stops with the laser off and says why, what was written stays, and --resume completes once
+// the folder is writable again.
+TEST(AcquireProcess, OutputFolderTurningReadOnlyStopsTheRunAndResumeCompletes) {
+  SimLaser sim;
+  ASSERT_GT(sim.port, 0);
+  TempDir dir;
+  constexpr int repeats = 12;
+  const auto plan = write_plan(dir, plan_text(sim.uri, repeats, 30));
+  const auto out = dir / "out";
+  struct Unmount {
+    fs::path p;
+    bool mounted = false;
+    ~Unmount() {
+      if (mounted) ::umount2(p.c_str(), MNT_DETACH);
+    }
+  } unmount{out};
+  {
+    ChildProcess p(acquire(plan, out, false));
+    ASSERT_TRUE(p.wait_for("[3/12]", 60s)) << p.output();
+    if (::mount(out.c_str(), out.c_str(), nullptr, MS_BIND, nullptr) != 0)
+      GTEST_SKIP() << "cannot bind-mount here (" << std::strerror(errno) << "); the read-only folder test needs it";
+    unmount.mounted = true;
+    ASSERT_EQ(::mount(nullptr, out.c_str(), nullptr, MS_BIND | MS_REMOUNT | MS_RDONLY, nullptr), 0) << std::strerror(errno);
+    const auto rc = p.wait(30s);
+    ASSERT_TRUE(rc);
+    EXPECT_EQ(*rc, 1) << p.output();
+    EXPECT_NE(p.output().find("Read-only file system"), std::string::npos) << p.output();
+    EXPECT_EQ(sim.state_and_faults(), std::make_pair(k_armed, 0));  // emission off, no fault
+  }
+  ASSERT_EQ(::umount2(out.c_str(), MNT_DETACH), 0) << std::strerror(errno);
+  unmount.mounted = false;
+  const auto written = check_outputs(out, 0);
+  EXPECT_GE(written, 3u);
+  EXPECT_LT(written, static_cast<std::size_t>(repeats));
+  auto r = run_command(acquire(plan, out, true), 120s);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  check_outputs(out, repeats);
+}
+
 TEST(AcquireProcess, UncreatableOutputFolderFailsBeforeTheLaserEmits) {
   SimLaser sim;
   ASSERT_GT(sim.port, 0);
