@@ -213,6 +213,16 @@ Result<void> ModbusLaser::heartbeat() {
 }
 
 Result<LaserStatus> ModbusLaser::status() {
+  // Stamped before the first request: the status is at least as recent as this, which is what
+  // "a status read after the exposure ended" needs (a stamp taken after the replies could
+  // belong to a read whose state register was answered before the exposure ended).
+  const auto requested_at = clock_.now();
+  auto st = read_status();
+  if (st) st->read_at = requested_at;
+  return st;
+}
+
+Result<LaserStatus> ModbusLaser::read_status() {
   // Read every status signal in as few requests as possible: one span per register kind
   // (RBL-1: IR0-IR7 in one FC04 request), unless a span would exceed 125 registers.
   std::vector<std::pair<const SignalMap*, double>> values;

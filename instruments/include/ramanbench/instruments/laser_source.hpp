@@ -51,7 +51,7 @@ struct LaserStatus {
   bool diode_current_on = false;
   bool tec_stable = false;
   std::uint16_t fault_bits = 0;
-  std::chrono::steady_clock::time_point read_at{};
+  std::chrono::steady_clock::time_point read_at{};  // when the status request was sent: the state is at least this recent
 };
 
 class LaserSource {

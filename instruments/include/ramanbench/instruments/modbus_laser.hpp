@@ -71,6 +71,7 @@ class ModbusLaser final : public LaserSource {
   Result<void> reopen(bool counted_as_reconnect);
   Result<void> after_reconnect();
   Result<void> connect_once();
+  Result<LaserStatus> read_status();
   void apply_failure_policy(const ModbusError& e);
   Error make_error(const ModbusError& e, const std::string& where) const;
   Result<void> read_identity();
