@@ -123,11 +123,10 @@ struct Runner {
 
   Runner(Plan p, const RunOptions& o) : plan(std::move(p)), opt(o), power_reader(o.power_at_sample_mw) {}
 
-  Result<void> open_power_meter() {
-    if (power_reader || plan.instruments.power_meter_uri.empty()) return {};
-    instruments::PowerMeterOpenOptions po;
+  // What the simulated instruments see of the laser: its worker's latest snapshot.
+  instruments::LaserIlluminationFn illumination() const {
     LaserWorker* w = worker.get();
-    po.laser = [w] {
+    return [w] {
       const auto s = w->snapshot();
       instruments::LaserIllumination ill;
       ill.emitting = s->status.state == LaserState::emitting;
@@ -135,6 +134,12 @@ struct Runner {
       ill.wavelength_nm = s->status.actual_wavelength_nm.value_or(0);
       return ill;
     };
+  }
+
+  Result<void> open_power_meter() {
+    if (power_reader || plan.instruments.power_meter_uri.empty()) return {};
+    instruments::PowerMeterOpenOptions po;
+    po.laser = illumination();
     auto m = instruments::open_power_meter(plan.instruments.power_meter_uri, po);
     if (!m) return fail(m.error().code, fmt::format("power meter '{}': {}", plan.instruments.power_meter_uri, m.error().message));
     meter = std::move(*m);
@@ -202,15 +207,7 @@ struct Runner {
     if (auto it = spectrometers.find(uri); it != spectrometers.end()) return it->second.get();
     instruments::SpectrometerOpenOptions so;
     so.virtual_time = opt.virtual_time;
-    LaserWorker* w = worker.get();
-    so.laser = [w] {
-      const auto s = w->snapshot();
-      instruments::LaserIllumination ill;
-      ill.emitting = s->status.state == LaserState::emitting;
-      ill.power_mw = s->status.actual_power_mw.value_or(0);
-      ill.wavelength_nm = s->status.actual_wavelength_nm.value_or(0);
-      return ill;
-    };
+    so.laser = illumination();
     auto d = instruments::open_spectrometer(uri, so);
     if (!d) return fail(d.error().code, fmt::format("spectrometer '{}': {}", uri, d.error().message));
     auto* raw = d->get();
