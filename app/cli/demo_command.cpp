@@ -138,9 +138,13 @@ int run_demo(const std::string& out_arg) {
   core::sweep::SweepOptions so;
   so.lambda_opt_nm = rep.lambda_opt_nm.value;
   so.lambda_opt_sigma_nm = rep.lambda_opt_nm.sigma;
-  for (const auto& sample : plan->samples)
-    for (const auto& e : sample.excitations)
-      if (e.calibrated) so.lambda_opt_used_nm = e.wavelength_nm;
+  // The wavelength the runner used for "calibrated" (it snaps lambda_opt to the laser's range on
+  // its own copy of the plan), read from the spectra it took.
+  const auto steps = core::batch::plan_steps(*plan);
+  for (const auto& row : run->spectra)
+    if (row.step < steps.size() &&
+        plan->samples[steps[row.step].sample].excitations[steps[row.step].excitation].calibrated)
+      so.lambda_opt_used_nm = row.excitation_nm;
   auto sweep = core::sweep::analyse_sweep(spectra, so);
   if (!sweep) return report_error("demo", sweep.error().message);
   auto files = core::sweep::write_sweep_report(ro.out_dir, *sweep, spectra);
