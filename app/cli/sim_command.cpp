@@ -12,6 +12,7 @@
 #include "cli/commands.hpp"
 #include "ramanbench/core/signal_guard.hpp"
 #include "ramanbench/instruments/modbus_sim_server.hpp"
+#include "ramanbench/instruments/tcp_address.hpp"
 
 namespace ramanbench::cli {
 namespace {
@@ -66,9 +67,15 @@ int run_sim_laser(const SimArgs& a) {
     const std::string port = a.tcp.substr(colon + 1);
     if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos || std::stoul(port) > 65535)
       return report_error("sim laser", fmt::format("--modbus-tcp '{}': port must be 0 ... 65535", a.tcp));
-    const bool loopback = host == "127.0.0.1" || host == "localhost" || host == "::1";
-    if (!loopback && !a.allow_remote)
-      return report_error("sim laser", fmt::format("--modbus-tcp '{}': binds to loopback only unless --allow-remote", a.tcp));
+    // Loopback is every address the name resolves to lying in 127.0.0.0/8 or ::1.
+    auto addresses = resolve_tcp(host, 0);
+    if (!addresses) return report_error("sim laser", fmt::format("--modbus-tcp '{}': {}", a.tcp, addresses.error().message));
+    for (const auto& address : *addresses)
+      if (!address.loopback() && !a.allow_remote)
+        return report_error("sim laser", fmt::format("--modbus-tcp '{}': {} is not a loopback address (127.0.0.0/8, ::1); "
+                                                     "binding to it needs --allow-remote",
+                                                     a.tcp, host.empty() ? std::string("the wildcard ") + address.host_text()
+                                                                         : address.host_text()));
     auto l = server.listen_tcp(host, static_cast<unsigned>(std::stoul(port)));
     if (!l) return report_error("sim laser", l.error().message);
     where = fmt::format("modbus-tcp://{}?unit={}&profile=ramanbench-laser", *l, a.unit);
@@ -113,7 +120,7 @@ void add_sim_command(CLI::App& root, CommandRun& run) {
   sim->require_subcommand(1);
   auto args = std::make_shared<SimArgs>();
   CLI::App* laser = sim->add_subcommand("laser", "The RBL-1 laser as a Modbus server (libmodbus), faults injectable");
-  auto* tcp = laser->add_option("--modbus-tcp", args->tcp, "Listen on HOST:PORT (port 0: any free port, printed)");
+  auto* tcp = laser->add_option("--modbus-tcp", args->tcp, "Listen on HOST:PORT: a name or address ([::1] for IPv6); port 0: any free port, printed");
   auto* rtu = laser->add_option("--modbus-rtu", args->rtu, "Serve RTU on a new pty, symlinked at PATH");
   tcp->excludes(rtu);
   rtu->excludes(tcp);

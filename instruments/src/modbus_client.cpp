@@ -3,10 +3,12 @@
 #include <fmt/core.h>
 #include <modbus.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 
 #include "ramanbench/instruments/modbus_client.hpp"
+#include "ramanbench/instruments/tcp_address.hpp"
 
 namespace ramanbench::instruments {
 namespace {
@@ -37,6 +39,11 @@ class LibmodbusClient final : public ModbusClient {
  public:
   LibmodbusClient(modbus_t* ctx, ModbusTransport transport, int unit_id, std::chrono::milliseconds timeout)
       : ctx_(ctx), transport_(transport), unit_id_(unit_id), timeout_(timeout) {}
+  // TCP: the socket is connected here, over every address getaddrinfo gives for the host
+  // (libmodbus's own connect takes IPv4 literals only, or hides a resolver failure as
+  // ECONNREFUSED), then handed to libmodbus.
+  LibmodbusClient(modbus_t* ctx, std::string host, unsigned port, int unit_id, std::chrono::milliseconds timeout)
+      : ctx_(ctx), transport_(ModbusTransport::tcp), unit_id_(unit_id), timeout_(timeout), host_(std::move(host)), port_(port) {}
   ~LibmodbusClient() override {
     if (ctx_) {
       close();
@@ -56,7 +63,16 @@ class LibmodbusClient final : public ModbusClient {
     const auto us = std::chrono::duration_cast<std::chrono::microseconds>(timeout_).count();
     modbus_set_response_timeout(ctx_, static_cast<uint32_t>(us / 1000000), static_cast<uint32_t>(us % 1000000));
     modbus_set_slave(ctx_, unit_id_);
-    if (modbus_connect(ctx_) == -1) return last_error();
+    if (transport_ == ModbusTransport::tcp) {
+      auto fd = connect_tcp_socket(host_, port_, std::max(timeout_, std::chrono::milliseconds(1000)));
+      if (!fd) {
+        const auto failure = fd.error().code == Errc::not_found ? ModbusFailure::other : ModbusFailure::link_lost;
+        return tl::unexpected(ModbusError{failure, ECONNREFUSED, fd.error().message});
+      }
+      modbus_set_socket(ctx_, *fd);
+    } else if (modbus_connect(ctx_) == -1) {
+      return last_error();
+    }
     connected_ = true;
     return {};
   }
@@ -112,6 +128,8 @@ class LibmodbusClient final : public ModbusClient {
   ModbusTransport transport_;
   int unit_id_;
   std::chrono::milliseconds timeout_;
+  std::string host_;
+  unsigned port_ = 0;
   bool connected_ = false;
 };
 
@@ -137,8 +155,9 @@ std::chrono::milliseconds rtu_max_frame_time(int baud) {
 }
 
 std::unique_ptr<ModbusClient> make_modbus_tcp_client(const ModbusTcpOptions& o) {
-  modbus_t* ctx = modbus_new_tcp(o.host.c_str(), static_cast<int>(o.port));
-  return std::make_unique<LibmodbusClient>(ctx, ModbusTransport::tcp, o.unit_id, o.response_timeout);
+  const std::string node = unbracket_host(o.host);
+  modbus_t* ctx = modbus_new_tcp_pi(node.c_str(), std::to_string(o.port).c_str());
+  return std::make_unique<LibmodbusClient>(ctx, o.host, o.port, o.unit_id, o.response_timeout);
 }
 
 std::unique_ptr<ModbusClient> make_modbus_rtu_client(const ModbusRtuOptions& o) {

@@ -1,5 +1,6 @@
 // The RBL-1 Modbus server: libmodbus frames in, LaserSimDevice semantics, libmodbus frames out.
 #include "ramanbench/instruments/modbus_sim_server.hpp"
+#include "ramanbench/instruments/tcp_address.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -109,15 +110,17 @@ ModbusSimServer::ModbusSimServer(LaserSimConfig config, int unit_id)
 ModbusSimServer::~ModbusSimServer() { stop(); }
 
 Result<std::string> ModbusSimServer::listen_tcp(const std::string& host, unsigned port) {
-  impl_->ctx = modbus_new_tcp(host.c_str(), static_cast<int>(port));
-  if (!impl_->ctx) return fail(Errc::invalid_argument, fmt::format("sim laser: bad TCP address {}:{}", host, port));
-  const int fd = modbus_tcp_listen(impl_->ctx, 8);
-  if (fd < 0) return fail(Errc::io_error, fmt::format("sim laser: cannot listen on {}:{}: {}", host, port, modbus_strerror(errno)));
-  impl_->listen_fd = fd;
-  sockaddr_in addr{};
-  socklen_t len = sizeof addr;
-  if (::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0) port_ = ntohs(addr.sin_port);
-  return fmt::format("{}:{}", host, port_);
+  auto listener = listen_tcp_socket(host, port, 8);
+  if (!listener) return fail(listener.error().code, "sim laser: " + listener.error().message);
+  // A TCP context for framing only: every socket is set on it before a receive or reply.
+  impl_->ctx = modbus_new_tcp_pi(listener->bound.host_text().c_str(), std::to_string(listener->bound.port()).c_str());
+  if (!impl_->ctx) {
+    ::close(listener->fd);
+    return fail(Errc::invalid_argument, fmt::format("sim laser: no libmodbus context for {}", listener->bound.text()));
+  }
+  impl_->listen_fd = listener->fd;
+  port_ = listener->bound.port();
+  return listener->bound.text();
 }
 
 Result<std::string> ModbusSimServer::open_pty(const std::string& link_path) {

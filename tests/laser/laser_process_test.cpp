@@ -25,21 +25,27 @@ using namespace std::chrono_literals;
 namespace {
 
 struct Sim {
-  explicit Sim(std::vector<std::string> extra = {}) {
-    std::vector<std::string> argv = {RAMANBENCH_BIN, "sim", "laser", "--modbus-tcp", "127.0.0.1:0"};
+  explicit Sim(std::vector<std::string> extra = {}, const std::string& listen = "127.0.0.1:0") {
+    std::vector<std::string> argv = {RAMANBENCH_BIN, "sim", "laser", "--modbus-tcp", listen};
     argv.insert(argv.end(), extra.begin(), extra.end());
     proc = std::make_unique<ChildProcess>(argv);
     auto line = proc->wait_for("listening on", 10s);
     EXPECT_TRUE(line) << proc->output();
     if (!line) return;
     std::smatch m;
-    std::regex re("127\\.0\\.0\\.1:([0-9]+)");
-    if (std::regex_search(*line, m, re)) port = std::stoi(m[1]);
-    uri = "modbus-tcp://127.0.0.1:" + std::to_string(port) + "?unit=1&profile=ramanbench-laser";
+    // The address actually bound: "127.0.0.1", "[::1]", never the name given.
+    std::regex re("modbus-tcp://(\\[[0-9a-f:]+\\]|[0-9.]+):([0-9]+)\\?");
+    if (std::regex_search(*line, m, re)) {
+      host = m[1];
+      port = std::stoi(m[2]);
+    }
+    EXPECT_GT(port, 0) << *line;
+    uri = "modbus-tcp://" + host + ":" + std::to_string(port) + "?unit=1&profile=ramanbench-laser";
   }
   // IR0 (STATE) and IR7 (FAULTS) read by a separate plain client, which never writes.
   std::pair<int, int> state_and_faults() {
     ModbusTcpOptions o;
+    o.host = host;
     o.port = static_cast<unsigned>(port);
     auto c = make_modbus_tcp_client(o);
     if (!c->connect()) return {-1, -1};
@@ -56,6 +62,7 @@ struct Sim {
     return false;
   }
   std::unique_ptr<ChildProcess> proc;
+  std::string host;
   int port = 0;
   std::string uri;
 };
@@ -284,4 +291,47 @@ TEST(LaserProcess, EmissionOffIsPrintedWithTheStateTheLaserReports) {
   auto r = laser(sim.uri, {"on", "--power", "20", "--for", "0.5"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("emission off (laser reports ARMED)"), std::string::npos) << r.output;
+}
+
+// Host names on both sides go through getaddrinfo: the simulator binds what the name resolves
+// to and prints that address; the driver connects to a name; loopback is 127.0.0.0/8 and ::1,
+// both allowed without --allow-remote; anything else needs it.
+TEST(LaserProcess, HostNamesResolveOnBothSides) {
+  if (std::string(MBPOLL_BIN).empty()) RAMANBENCH_MISSING("mbpoll (Debian package mbpoll)");
+  Sim by_name({"--warmup-ms", "0"}, "localhost:0");
+  ASSERT_GT(by_name.port, 0) << by_name.proc->output();
+  EXPECT_EQ(by_name.proc->output().find("localhost"), std::string::npos) << by_name.proc->output();
+  EXPECT_TRUE(by_name.host.starts_with("127.") || by_name.host == "[::1]") << by_name.host;
+  auto s = laser("modbus-tcp://localhost:" + std::to_string(by_name.port) + "?unit=1&profile=ramanbench-laser", {"status"});
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_NE(s.output.find("state ARMED"), std::string::npos) << s.output;
+
+  Sim v6({"--warmup-ms", "0"}, "[::1]:0");
+  ASSERT_EQ(v6.host, "[::1]") << v6.proc->output();
+  s = laser(v6.uri, {"status"});
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_NE(s.output.find("state ARMED"), std::string::npos) << s.output;
+  // A third-party client over IPv6 reads the same simulator (IR0 STATE = 1, ARMED).
+  auto r = run_command(mbpoll(v6.port, {"-t", "3", "-r", "0", "-c", "1", "::1"}));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("[0]: \t1"), std::string::npos) << r.output;
+
+  Sim other_loopback({}, "127.0.0.2:0");
+  EXPECT_EQ(other_loopback.host, "127.0.0.2") << other_loopback.proc->output();
+  s = laser(other_loopback.uri, {"status"});
+  EXPECT_EQ(s.exit_code, 0) << s.output;
+
+  for (const std::string bad : {"10.0.0.1:0", ":0", "0.0.0.0:0"}) {
+    auto b = run_command({RAMANBENCH_BIN, "sim", "laser", "--modbus-tcp", bad});
+    EXPECT_EQ(b.exit_code, 1) << bad << ": " << b.output;
+    EXPECT_NE(b.output.find("is not a loopback address (127.0.0.0/8, ::1)"), std::string::npos) << b.output;
+    EXPECT_NE(b.output.find("--allow-remote"), std::string::npos) << b.output;
+  }
+  auto unknown = run_command({RAMANBENCH_BIN, "sim", "laser", "--modbus-tcp", "no-such-host.invalid:0"});
+  EXPECT_EQ(unknown.exit_code, 1) << unknown.output;
+  EXPECT_NE(unknown.output.find("host 'no-such-host.invalid'"), std::string::npos) << unknown.output;
+  auto client = laser("modbus-tcp://no-such-host.invalid:" + std::to_string(v6.port), {"status"});
+  EXPECT_EQ(client.exit_code, 1) << client.output;
+  EXPECT_NE(client.output.find("host 'no-such-host.invalid'"), std::string::npos) << client.output;
+  EXPECT_EQ(client.output.find("unreachable"), std::string::npos) << client.output;
 }

@@ -1,5 +1,5 @@
 // The RBL-1 laser as a real Modbus server on libmodbus (level 2, instruments.md §6.4): TCP on
-// loopback (port 0 -> the kernel's choice, read back with getsockname) or RTU on a pty master.
+// any address HOST resolves to (port 0 -> the kernel's choice, read back with getsockname) or RTU on a pty master.
 // Used in-process by tests (background thread) and by `ramanbench sim laser` (foreground).
 // Faults are injected with SimFault, parsed from the same SPEC text on the command line and on
 // the simulator's control input.
@@ -38,7 +38,8 @@ class ModbusSimServer {
   ModbusSimServer(const ModbusSimServer&) = delete;
   ModbusSimServer& operator=(const ModbusSimServer&) = delete;
 
-  // Binds and listens; returns "HOST:PORT" with the real port.
+  // Binds and listens on the first address HOST resolves to (getaddrinfo); returns the address
+  // actually bound with the real port: "127.0.0.1:5020", "[::1]:5020".
   Result<std::string> listen_tcp(const std::string& host, unsigned port);
   // Creates a pty; returns the slave's path (optionally also symlinked at `link_path`).
   Result<std::string> open_pty(const std::string& link_path = "");
