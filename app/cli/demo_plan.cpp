@@ -80,6 +80,10 @@ max = 1750
 [processing.peaks]
 prominence_rel = 0.04
 
+# Every band fitted; a line the fit cannot take keeps its row with a fit_status saying why.
+[processing.fit]
+profile = "pseudo-voigt"
+
 [output]
 formats = ["csv", "jdx", "json", "png"]
 )",

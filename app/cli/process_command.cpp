@@ -15,6 +15,7 @@
 #include "cli/paths.hpp"
 #include "ramanbench/core/processing_outputs.hpp"
 #include "ramanbench/spectra/formats.hpp"
+#include "ramanbench/spectra/metadata_fields.hpp"
 #include "ramanbench/spectra/pipeline.hpp"
 #include "ramanbench/version.hpp"
 
@@ -224,6 +225,10 @@ int write_one(const ProcessArgs& a, const spectra::PipelineConfig& config, const
   fmt::print("{}: {} points, baseline {} ({} iterations, {}), {} peaks, {:.2f} ms -> {}/{}.*\n", in.path, r.x.size(),
              spectra::to_string(config.baseline.method), b.iterations, b.converged ? "converged" : "not converged",
              r.peaks.size(), total_ms, a.out, stem);
+  // Lines the fit could not take are in STEM.peaks.csv with empty fit columns; say so here too.
+  for (const auto& p : r.peaks)
+    if (!p.fit_status.empty() && !p.fit)
+      fmt::print(stderr, "ramanbench process: warning: {}: peak at {}: {}\n", in.path, spectra::format_double(p.position), p.fit_status);
   return 0;
 }
 

@@ -2,6 +2,8 @@
 // Levenberg–Marquardt (Eigen's port of lmder, the algorithm behind scipy's curve_fit without
 // bounds; bounds as lmfit adds them, by MINUIT's transforms), then derives areas, standard
 // errors as curve_fit does (s^2 (J^T J)^-1) and SNRs.
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -109,7 +111,22 @@ struct GroupState {
   std::size_t end = 0;
   detail::GroupModel model;
   Solved solved;
+  std::string unfittable;  // why the group is not fitted; empty when it is
+  std::vector<PeakGuess> guesses;  // of the members, for the bound check's scales
+  [[nodiscard]] bool fitted() const { return unfittable.empty(); }
 };
+
+std::string_view model_name(PeakShape shape, LocalBackground background) {
+  if (background == LocalBackground::none)
+    return shape == PeakShape::gaussian ? "gaussian" : shape == PeakShape::lorentzian ? "lorentzian" : "pseudo-voigt";
+  if (background == LocalBackground::constant)
+    return shape == PeakShape::gaussian     ? "gaussian on a constant background"
+           : shape == PeakShape::lorentzian ? "lorentzian on a constant background"
+                                            : "pseudo-voigt on a constant background";
+  return shape == PeakShape::gaussian     ? "gaussian on a linear background"
+         : shape == PeakShape::lorentzian ? "lorentzian on a linear background"
+                                          : "pseudo-voigt on a linear background";
+}
 
 Result<GroupState> prepare_group(std::span<const double> x, std::span<const double> y, std::span<const PeakGuess> guesses,
                                  std::vector<std::size_t> members, const PeakFitOptions& o) {
@@ -127,14 +144,27 @@ Result<GroupState> prepare_group(std::span<const double> x, std::span<const doub
   detail::GroupModel& m = g.model;
   m.shape = o.shape;
   m.background = o.background;
-  m.x.assign(x.begin() + static_cast<std::ptrdiff_t>(g.begin), x.begin() + static_cast<std::ptrdiff_t>(g.end));
-  m.y.assign(y.begin() + static_cast<std::ptrdiff_t>(g.begin), y.begin() + static_cast<std::ptrdiff_t>(g.end));
   m.eta_free.assign(members.size(), o.shape == PeakShape::pseudo_voigt ? 1 : 0);
   m.eta_fixed.assign(members.size(), o.eta_guess);
+  for (auto k : members) g.guesses.push_back(guesses[k]);
   const std::size_t needed = static_cast<std::size_t>(m.parameter_count()) + 1;
+  // A window too short for the model (a line at the spectrum's edge, or lines only a sample
+  // or two wide) grows one sample at a time on alternate sides, into the spectrum, until it
+  // holds parameters + 1 samples. Only a spectrum shorter than that leaves the group unfitted.
+  for (bool left = true; g.end - g.begin < needed && (g.begin > 0 || g.end < x.size()); left = !left) {
+    if ((left && g.begin > 0) || g.end == x.size())
+      --g.begin;
+    else
+      ++g.end;
+  }
+  m.x.assign(x.begin() + static_cast<std::ptrdiff_t>(g.begin), x.begin() + static_cast<std::ptrdiff_t>(g.end));
+  m.y.assign(y.begin() + static_cast<std::ptrdiff_t>(g.begin), y.begin() + static_cast<std::ptrdiff_t>(g.end));
   if (m.x.size() < needed) {
-    return fail(Errc::numerical, "fit_peaks: window of the peak at " + std::to_string(first.center) + " has " +
-                                     std::to_string(m.x.size()) + " samples, needs at least " + std::to_string(needed));
+    g.unfittable = fmt::format("not fitted: the spectrum has {} samples where {} needs {}{}", m.x.size(),
+                               model_name(o.shape, o.background), needed,
+                               members.size() > 1 ? fmt::format(" for {} lines", members.size()) : "");
+    g.members = std::move(members);
+    return g;
   }
   m.x_reference = 0.5 * (m.x.front() + m.x.back());
   // Bounds: a centre moves at most one guessed FWHM, a width stays between a quarter of the
@@ -193,10 +223,41 @@ void fit_group(GroupState& g, const Eigen::VectorXd& start, const PeakFitOptions
   g.solved = solve(g.model, start, o.max_evaluations);
 }
 
+// What a reader of the fit should know about line k of a fitted group: convergence, and each
+// parameter that ended on its bound (within 1e-6 of the bound's scale: the bounded interval,
+// or for the height the guessed height).
+std::string line_status(const GroupState& g, std::size_t k) {
+  const detail::GroupModel& m = g.model;
+  const Eigen::VectorXd& p = g.solved.p;
+  std::vector<std::string> notes;
+  if (!g.solved.converged) notes.push_back(fmt::format("not converged after {} evaluations", g.solved.evaluations));
+  const auto at = static_cast<std::size_t>(m.peak_offset(k));
+  auto check = [&](std::size_t i, const char* name, double scale) {
+    const double tol = 1e-6 * scale;
+    if (std::isfinite(m.lower[i]) && p[static_cast<Eigen::Index>(i)] - m.lower[i] <= tol)
+      notes.push_back(fmt::format("{} at its lower bound", name));
+    else if (std::isfinite(m.upper[i]) && m.upper[i] - p[static_cast<Eigen::Index>(i)] <= tol)
+      notes.push_back(fmt::format("{} at its upper bound", name));
+  };
+  check(at, "center", m.upper[at] - m.lower[at]);
+  check(at + 1, "fwhm", m.upper[at + 1] - m.lower[at + 1]);
+  check(at + 2, "height", std::max(std::abs(g.guesses[k].height), std::numeric_limits<double>::min()));
+  if (m.shape == PeakShape::pseudo_voigt && m.eta_free[k]) {
+    const double eta = p[static_cast<Eigen::Index>(at + 3)];
+    if (eta <= 1e-6) notes.push_back("eta at 0 (pure Gaussian)");
+    else if (eta >= 1.0 - 1e-6) notes.push_back("eta at 1 (pure Lorentzian)");
+  }
+  if (notes.empty()) return "ok";
+  std::string out;
+  for (const auto& n : notes) out += (out.empty() ? "" : "; ") + n;
+  return out;
+}
+
 // The fitted lines of a group (no background) at x. Lines more than 100 FWHM away are
 // skipped: a Lorentzian there is below 2.5e-5 of its height, far under any noise.
 double lines_at(const GroupState& g, double x) {
   double v = 0;
+  if (!g.fitted()) return v;
   for (std::size_t k = 0; k < g.members.size(); ++k) {
     const Eigen::Index at = g.model.peak_offset(k);
     const Eigen::VectorXd& p = g.solved.p;
@@ -211,19 +272,35 @@ void report_group(const GroupState& g, std::size_t group_index, PeakFitResult& o
   const detail::GroupModel& m = g.model;
   PeakGroupFit group;
   group.first_sample = g.begin;
-  group.last_sample = g.end - 1;
+  group.last_sample = g.end > g.begin ? g.end - 1 : g.begin;
   group.x_reference = m.x_reference;
+  group.members = g.members;
+  if (!g.fitted()) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const Estimate none{nan, nan};
+    group.background_offset = group.background_slope = none;
+    group.residual_rms = nan;
+    for (auto member : g.members) {
+      FittedPeak& fp = out.peaks[member];
+      fp.group = group_index;
+      fp.center = fp.fwhm = fp.height = fp.area = fp.eta = none;
+      fp.fitted = false;
+      fp.status = g.unfittable;
+    }
+    out.groups.push_back(std::move(group));
+    return;
+  }
   if (m.background_parameters() >= 1) group.background_offset = estimate(s, 0);
   if (m.background_parameters() == 2) group.background_slope = estimate(s, 1);
   group.degrees_of_freedom = m.x.size() - static_cast<std::size_t>(m.parameter_count());
   group.residual_rms = std::sqrt(s.ssr / static_cast<double>(m.x.size()));
   group.evaluations = s.evaluations;
   group.converged = s.converged;
-  group.members = g.members;
   for (std::size_t k = 0; k < g.members.size(); ++k) {
     const Eigen::Index at = m.peak_offset(k);
     FittedPeak& fp = out.peaks[g.members[k]];
     fp.group = group_index;
+    fp.status = line_status(g, k);
     fp.center = estimate(s, at);
     fp.fwhm = estimate(s, at + 1);
     fp.fwhm.value = std::abs(fp.fwhm.value);  // the profiles depend on fwhm^2 only
@@ -255,7 +332,8 @@ Result<PeakFitResult> fit_peaks(std::span<const double> x, std::span<const doubl
     if (!g) return tl::unexpected(g.error());
     groups.push_back(std::move(*g));
   }
-  for (auto& g : groups) fit_group(g, start_from_guesses(g, guesses, o), o);
+  for (auto& g : groups)
+    if (g.fitted()) fit_group(g, start_from_guesses(g, guesses, o), o);
 
   if (o.subtract_other_groups && groups.size() > 1) {
     // Second pass: each window minus the other groups' fitted lines, whose (Lorentzian)
@@ -265,6 +343,7 @@ Result<PeakFitResult> fit_peaks(std::span<const double> x, std::span<const doubl
     for (const auto& g : groups) first_pass.push_back(g.solved.p);
     for (std::size_t gi = 0; gi < groups.size(); ++gi) {
       GroupState& g = groups[gi];
+      if (!g.fitted()) continue;
       double largest = 0;
       for (std::size_t i = 0; i < g.model.x.size(); ++i) {
         double others = 0;
@@ -290,6 +369,7 @@ Result<PeakFitResult> fit_peaks(std::span<const double> x, std::span<const doubl
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const GroupState& g = groups[gi];
     report_group(g, gi, out);
+    if (!g.fitted()) continue;
     for (std::size_t i = 0; i < x.size(); ++i) residual[i] -= lines_at(g, x[i]);
     const Eigen::VectorXd& p = g.solved.p;
     for (std::size_t i = g.begin; i < g.end; ++i) {
@@ -303,7 +383,8 @@ Result<PeakFitResult> fit_peaks(std::span<const double> x, std::span<const doubl
     if (background_count[i]) residual[i] -= background_sum[i] / background_count[i];
   }
   out.noise = noise_sigma(residual);
-  for (auto& fp : out.peaks) fp.snr = out.noise > 0 ? fp.height.value / out.noise : infinity;
+  for (auto& fp : out.peaks)
+    fp.snr = !fp.fitted ? std::numeric_limits<double>::quiet_NaN() : out.noise > 0 ? fp.height.value / out.noise : infinity;
   return out;
 }
 

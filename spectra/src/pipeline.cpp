@@ -238,12 +238,21 @@ Result<PipelineResult> finish(const Spectrum& in, const PipelineConfig& c, Prepa
         return fit_peaks(r.x, r.corrected, *g, fo);
       });
       if (!fits) return tl::unexpected(in_stage("fit", fits.error()));
-      for (std::size_t k = 0; k < r.peaks.size() && k < fits->peaks.size(); ++k) {
-        r.peaks[k].fit = fits->peaks[k];
-        r.peaks[k].snr = fits->peaks[k].snr;
-      }
       if (fits->noise > 0) r.noise = fits->noise;
-      r.applied.push_back(fmt::format("fit: {} ({} groups)", to_string(*c.peaks.fit), fits->groups.size()));
+      std::size_t unfitted = 0;
+      for (std::size_t k = 0; k < r.peaks.size() && k < fits->peaks.size(); ++k) {
+        const FittedPeak& fp = fits->peaks[k];
+        r.peaks[k].fit_status = fp.status;
+        if (fp.fitted) {
+          r.peaks[k].fit = fp;
+          r.peaks[k].snr = fp.snr;
+        } else {
+          ++unfitted;
+          r.peaks[k].snr = r.noise > 0 ? r.peaks[k].height / r.noise : 0.0;
+        }
+      }
+      r.applied.push_back(fmt::format("fit: {} ({} groups{})", to_string(*c.peaks.fit), fits->groups.size(),
+                                      unfitted ? fmt::format("; {} of {} lines not fitted", unfitted, r.peaks.size()) : ""));
     }
   }
 

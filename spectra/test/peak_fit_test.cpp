@@ -233,8 +233,87 @@ TEST(PeakFit, BadInputIsAnError) {
   std::vector<double> bad_x = s.x;
   bad_x[10] = bad_x[9];
   EXPECT_EQ(fit_peaks(bad_x, s.y, good).error().code, Errc::invalid_argument);
-  const std::vector<PeakGuess> too_narrow{{50, 0.1, 10}};  // window of ~1 sample
-  EXPECT_EQ(fit_peaks(s.x, s.y, too_narrow).error().code, Errc::numerical);
+}
+
+// A window too short for the model grows into the spectrum: a guess ~1 sample wide in an
+// empty stretch is fitted (to nothing: its height on the bound), a pseudo-Voigt at the last
+// sample is fitted. Only a spectrum shorter than the model leaves a group unfitted, with NaNs
+// and the reason, while the other groups are fitted.
+TEST(PeakFit, ShortWindowsGrowAndOnlyATooShortSpectrumLeavesALineUnfitted) {
+  const auto s = make(PeakShape::gaussian, {{20, 3, 10, 0}, {80, 3, 8, 0}}, 0, 0, 0, 0);
+  const std::vector<PeakGuess> guesses{{20, 3, 10}, {50, 0.1, 3}, {80, 3, 8}};
+  const auto r = fit_peaks(s.x, s.y, guesses);
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->peaks.size(), 3u);
+  EXPECT_TRUE(r->peaks[1].fitted);
+  EXPECT_NE(r->peaks[1].status.find("height at its lower bound"), std::string::npos) << r->peaks[1].status;
+  EXPECT_EQ(r->groups[r->peaks[1].group].last_sample - r->groups[r->peaks[1].group].first_sample + 1, 6u);
+  for (std::size_t k : {0u, 2u}) {
+    EXPECT_TRUE(r->peaks[k].fitted) << k;
+    EXPECT_NEAR(r->peaks[k].center.value, guesses[k].center, 1e-6) << k;
+    EXPECT_NEAR(r->peaks[k].height.value, guesses[k].height, 1e-6) << k;
+  }
+
+  const auto edge = make(PeakShape::gaussian, {{100, 0.6, 10, 0}}, 0, 0, 0, 0);
+  const std::vector<PeakGuess> at_edge{{99.75, 0.6, 10}};  // window 97.95 ... 101.55: 5 samples
+  PeakFitOptions o;
+  o.shape = PeakShape::pseudo_voigt;
+  const auto pv = fit_peaks(edge.x, edge.y, at_edge, o);
+  ASSERT_TRUE(pv);
+  EXPECT_TRUE(pv->peaks[0].fitted) << pv->peaks[0].status;
+  EXPECT_NEAR(pv->peaks[0].center.value, 100.0, 1e-3);
+  EXPECT_EQ(pv->groups[0].first_sample, 195u);  // 98.0 (sample 196) grown by one, to the left
+
+  // 8 samples: two lines 1 apart share a group (a pseudo-Voigt pair needs 10 samples), the
+  // third is alone (needs 6).
+  std::vector<double> x8, y8;
+  for (int i = 0; i < 8; ++i) {
+    x8.push_back(i);
+    y8.push_back(peak_profile(PeakShape::gaussian, i, 1, 1, 5) + peak_profile(PeakShape::gaussian, i, 2, 1, 4) +
+                 peak_profile(PeakShape::gaussian, i, 6, 1, 3));
+  }
+  const std::vector<PeakGuess> three{{1, 1, 5}, {2, 1, 4}, {6, 1, 3}};
+  const auto tiny = fit_peaks(x8, y8, three, o);
+  ASSERT_TRUE(tiny) << tiny.error().message;
+  for (std::size_t k : {0u, 1u}) {
+    EXPECT_FALSE(tiny->peaks[k].fitted) << k;
+    EXPECT_TRUE(std::isnan(tiny->peaks[k].center.value) && std::isnan(tiny->peaks[k].snr)) << k;
+    EXPECT_EQ(tiny->peaks[k].status,
+              "not fitted: the spectrum has 8 samples where pseudo-voigt on a constant background needs 10 for 2 lines");
+    EXPECT_EQ(tiny->peaks[k].status.find(','), std::string::npos);
+  }
+  EXPECT_TRUE(tiny->peaks[2].fitted) << tiny->peaks[2].status;
+  // Its window (3 ... 7) grew to take in x = 2, on the flank of the pair: close, not exact.
+  EXPECT_NEAR(tiny->peaks[2].center.value, 6.0, 0.05);
+  EXPECT_TRUE(std::isfinite(tiny->noise));
+}
+
+// A parameter that ends on its bound is named: a guessed centre 7/6 FWHM off the line can
+// move only one FWHM; from two FWHM off the line the fit loses it (height 0); a pseudo-Voigt
+// on a pure Gaussian line ends at eta = 0.
+TEST(PeakFit, AParameterOnItsBoundIsFlagged) {
+  const auto s = make(PeakShape::gaussian, {{50, 6, 10, 0}}, 0, 0, 0, 0);
+  PeakFitOptions o;
+  o.shape = PeakShape::gaussian;
+  const std::vector<PeakGuess> off{{43, 6, 10}};
+  const auto r = fit_peaks(s.x, s.y, off, o);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_TRUE(r->peaks[0].fitted);
+  EXPECT_NEAR(r->peaks[0].center.value, 49.0, 1e-4);
+  EXPECT_NE(r->peaks[0].status.find("center at its upper bound"), std::string::npos) << r->peaks[0].status;
+  const std::vector<PeakGuess> far_off{{38, 6, 10}};
+  const auto lost = fit_peaks(s.x, s.y, far_off, o);
+  ASSERT_TRUE(lost);
+  EXPECT_NE(lost->peaks[0].status.find("height at its lower bound"), std::string::npos) << lost->peaks[0].status;
+  const std::vector<PeakGuess> close{{49, 6, 10}};
+  const auto fine = fit_peaks(s.x, s.y, close, o);
+  ASSERT_TRUE(fine);
+  EXPECT_EQ(fine->peaks[0].status, "ok");
+  o.shape = PeakShape::pseudo_voigt;
+  const auto pv = fit_peaks(s.x, s.y, close, o);
+  ASSERT_TRUE(pv);
+  EXPECT_NE(pv->peaks[0].status.find("eta at 0 (pure Gaussian)"), std::string::npos) << pv->peaks[0].status;
+  EXPECT_EQ(pv->peaks[0].status.find(','), std::string::npos);
 }
 
 TEST(NoiseSigma, RecoversTheSigmaOfWhiteNoiseUnderPeaks) {

@@ -83,3 +83,11 @@ set_tests_properties(cli.process_no_surprise PROPERTIES LABELS cli)
 add_test(NAME cli.process_outputs COMMAND ${CMAKE_COMMAND} -DDIR=${_out}/proc -DSTEM=polystyrene -DPEAKS=12
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_process_outputs.cmake)
 set_tests_properties(cli.process_outputs PROPERTIES LABELS cli DEPENDS cli.process_polystyrene)
+# One unfittable line never fails a spectrum (issue 16): per-line fit_status in STEM.peaks.csv,
+# read back with Python's csv and json modules.
+if(RAMANBENCH_PYTHON3)
+  add_test(NAME cli.process_fit_status
+           COMMAND ${RAMANBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_fit_status.py $<TARGET_FILE:ramanbench>
+                   ${CMAKE_SOURCE_DIR}/tests/data/raman/ramanchada2/FMNT-M_Ho785__Sil10_iR785_OP01_6000msx4.txt ${_out}/fit-status)
+  set_tests_properties(cli.process_fit_status PROPERTIES LABELS cli)
+endif()

@@ -75,6 +75,32 @@ foreach(ex 325.00 735.00 1100.00 780.24)
   endif()
 endforeach()
 
+# The demo fits every band (pseudo-Voigt): each STEM.peaks.csv has a fit_status per line, and
+# a line without fit values says why (read with Python's csv module).
+execute_process(COMMAND ${PYTHON3} -c "
+import csv, glob, sys
+files = sorted(glob.glob(sys.argv[1] + '/*.peaks.csv'))
+lines = fitted = 0
+bad = []
+for f in files:
+    rows = list(csv.DictReader(open(f, newline='')))
+    for r in rows:
+        lines += 1
+        has_fit = r.get('fit_center', '') != ''
+        fitted += has_fit
+        status = r.get('fit_status', '')
+        if not status or (not has_fit and not status.startswith('not fitted')):
+            bad.append(f'{f}: line at {r[\"position\"]}: fit_status {status!r}')
+    if rows and not any(r.get('fit_center', '') for r in rows):
+        bad.append(f'{f}: no line fitted')
+print(f'{len(files)} peak tables, {lines} lines, {fitted} fitted')
+print(*bad, sep='\\n')
+sys.exit(0 if files and not bad else 1)
+" ${OUT}/batch RESULT_VARIABLE frc OUTPUT_VARIABLE fout ERROR_VARIABLE ferr)
+if(NOT frc EQUAL 0)
+  message(FATAL_ERROR "peak fits in the demo: ${fout}${ferr}")
+endif()
+
 # The sweep report covers every excitation and names the best one; the table is printed.
 file(READ ${OUT}/batch/rb-film_sweep.csv sweep)
 foreach(ex 325 735 1100 780.24)

@@ -100,7 +100,10 @@ std::string format_processing_csv(const spectra::PipelineResult& r, spectra::XUn
 }
 
 std::string format_peaks_csv(const spectra::PipelineResult& r) {
-  std::string s = "index,position,height,prominence,width,left_ips,right_ips,fit_center,fit_fwhm,fit_height,fit_area,snr\n";
+  // fit_status: empty without a fit, "ok", or why the fit columns are empty or need care
+  // (peak_fit.hpp); it never holds a comma.
+  std::string s =
+      "index,position,height,prominence,width,left_ips,right_ips,fit_center,fit_fwhm,fit_height,fit_area,snr,fit_status\n";
   for (const auto& p : r.peaks) {
     s += fmt::format("{},{},{},{},{},{},{},", p.index, format_double(p.position), format_double(p.height),
                      format_double(p.prominence), format_double(p.width), format_double(p.left_ips),
@@ -110,7 +113,7 @@ std::string format_peaks_csv(const spectra::PipelineResult& r) {
                        format_double(p.fit->height.value), format_double(p.fit->area.value));
     else
       s += ",,,,";
-    s += format_double(p.snr) + "\n";
+    s += format_double(p.snr) + "," + p.fit_status + "\n";
   }
   return s;
 }
@@ -127,6 +130,11 @@ nlohmann::json processing_json(const spectra::PipelineResult& r, const spectra::
                       {"tol_history", r.baseline_info.tol_history}};
   proc["spikes_replaced"] = r.spike_indices;
   proc["peaks_found"] = r.peaks.size();
+  if (!r.peaks.empty() && !r.peaks.front().fit_status.empty()) {
+    nlohmann::json status = nlohmann::json::array();
+    for (const auto& p : r.peaks) status.push_back(p.fit_status);
+    proc["fit_status"] = std::move(status);
+  }
   proc["prominence_used"] = r.prominence_used;
   proc["noise_sigma"] = r.noise;
   if (r.shift_correction)

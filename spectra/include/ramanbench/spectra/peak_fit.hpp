@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "ramanbench/spectra/error.hpp"
@@ -66,6 +67,13 @@ struct FittedPeak {
   Estimate eta;          // Lorentzian fraction: fixed 0 (Gaussian) or 1 (Lorentzian) with error 0
   double snr = 0;        // height / PeakFitResult::noise
   std::size_t group = 0;  // index into PeakFitResult::groups
+  // false when the line's group could not be fitted (the spectrum has fewer samples than the
+  // model has parameters + 1): every estimate is NaN and `status` says why.
+  bool fitted = true;
+  // "ok", or what a reader should know, joined by "; " (never a comma): "not fitted: the
+  // spectrum has 5 samples where pseudo-voigt on a constant background needs 6", "not converged after 900
+  // evaluations", "center at its upper bound", "eta at 1 (pure Lorentzian)".
+  std::string status = "ok";
 };
 
 struct PeakGroupFit {
@@ -95,9 +103,12 @@ Result<std::vector<PeakGuess>> guesses_from_peaks(std::span<const double> x, std
 
 // Fits every guess; x strictly monotonic, same length as y, all finite. Each line is kept
 // within one guessed FWHM of its guessed centre, its FWHM between a quarter sample spacing
-// and 2 * window_fwhm guessed FWHMs, its height >= 0 and eta in [0, 1]. Errors:
-// invalid_argument for bad input or guesses, numerical when a group's window has fewer
-// samples than parameters.
+// and 2 * window_fwhm guessed FWHMs, its height >= 0 and eta in [0, 1]; a parameter that ends
+// within 1e-6 of its bound's scale is named in FittedPeak::status. A group's window reaches
+// window_fwhm guessed FWHMs beyond its outermost centres, and grows into the spectrum to at
+// least parameters + 1 samples (a line at the edge, lines a sample wide); a group that still
+// has too few is left unfitted, its lines marked, and the others are fitted as usual. Errors: invalid_argument for bad
+// input or guesses.
 Result<PeakFitResult> fit_peaks(std::span<const double> x, std::span<const double> y,
                                 std::span<const PeakGuess> guesses, const PeakFitOptions& options = {});
 

@@ -87,7 +87,8 @@ struct PeakRow {
   double prominence = 0;
   double width = 0;       // in samples, at rel_height
   double left_ips = 0, right_ips = 0;
-  std::optional<FittedPeak> fit;
+  std::optional<FittedPeak> fit;  // when a fit was asked for and the line could be fitted
+  std::string fit_status;         // FittedPeak::status when a fit was asked for, else empty
   double snr = 0;  // height over the noise of the baseline-corrected residual
 };
 
