@@ -21,6 +21,7 @@
 
 #include "laser_process.hpp"
 #include "ramanbench/core/batch/summary.hpp"
+#include "ramanbench/core/series/series_writer.hpp"
 #include "ramanbench/instruments/modbus_client.hpp"
 #include "ramanbench/spectra/atomic_file.hpp"
 #include "ramanbench/spectra/formats.hpp"
@@ -338,4 +339,75 @@ TEST(AcquireProcess, BadPlanAndUsageErrors) {
   auto resume_nothing = run_command(acquire(write_plan(dir, plan_text("sim:laser?warmup_ms=0", 2, 5)), dir / "none", true));
   EXPECT_EQ(resume_nothing.exit_code, 1) << resume_nothing.output;
   EXPECT_NE(resume_nothing.output.find("nothing to resume"), std::string::npos) << resume_nothing.output;
+}
+
+// A series step killed part-way is continued by --resume after its last complete frame, in
+// either format (issue 16): the finished file holds the planned frames once, in sequence, and
+// a file that cannot be continued stops the run with the reason and exit code 1.
+TEST(AcquireProcess, KilledSeriesIsContinuedByResume) {
+  constexpr int frames = 3000;
+  for (const std::string format : {"h5", "csv"}) {
+    TempDir dir;
+    auto text = plan_text("sim:laser?warmup_ms=0", 1, 1);
+    text.replace(text.find("repeats = 1"), 11, fmt::format("repeats = 1\nseries_frames = {}\nseries_format = \"{}\"", frames, format));
+    const auto plan = write_plan(dir, text);
+    const auto out = dir / "out";
+    const fs::path series = out / (format == "h5" ? "PS_ex785.00nm_r001.h5" : "PS_ex785.00nm_r001.series.csv");
+    ChildProcess p(acquire(plan, out, false));
+    // Killed once a few blocks are on disk (a block of 64 frames of 2048 pixels is ~1 MB).
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    std::error_code ec;
+    while (std::chrono::steady_clock::now() < deadline && !(fs::exists(series, ec) && fs::file_size(series, ec) > 3'000'000))
+      std::this_thread::sleep_for(2ms);
+    p.signal(SIGKILL);
+    ASSERT_EQ(p.wait(20s), 128 + SIGKILL) << format << ": " << p.output();
+    ASSERT_TRUE(fs::exists(series)) << format << ": " << p.output();
+
+    auto r = run_command(acquire(plan, out, true), 120s);
+    ASSERT_EQ(r.exit_code, 0) << format << ": " << r.output;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.output, m, std::regex("continued " + series.filename().string() + " after its ([0-9]+) complete frames")))
+        << format << ": " << r.output;
+    const auto kept = std::stoul(m[1]);
+    EXPECT_GT(kept, 0u) << format;
+    EXPECT_LT(kept, static_cast<unsigned long>(frames)) << format;
+    auto c = core::series::read_series(series);
+    ASSERT_TRUE(c) << format << ": " << c.error().what();
+    const bool drops = r.output.find("dropped") != std::string::npos;
+    if (!drops) {
+      ASSERT_EQ(c->frames(), static_cast<std::size_t>(frames)) << format << ": " << r.output;
+    }
+    for (std::size_t i = 1; i < c->frames(); ++i) {
+      ASSERT_GT(c->seq[i], c->seq[i - 1]) << format << " row " << i;
+      ASSERT_GE(c->t_s[i], c->t_s[i - 1]) << format << " row " << i;
+      if (!drops) {
+        ASSERT_EQ(c->seq[i], i) << format;
+      }
+    }
+    // The continued rows come after the kept ones in time: a second run, not a restart at 0.
+    EXPECT_GT(c->t_s[kept], c->t_s[kept - 1]) << format;
+
+    // In its place a series of another unit: the run stops, says why and what to do.
+    TempDir other;
+    const auto out2 = other / "out";
+    ChildProcess q(acquire(plan, out2, false));
+    const auto until = std::chrono::steady_clock::now() + 60s;
+    while (std::chrono::steady_clock::now() < until && !fs::exists(out2 / "journal.jsonl", ec)) std::this_thread::sleep_for(2ms);
+    q.signal(SIGKILL);
+    (void)q.wait(20s);
+    fs::remove(out2 / series.filename(), ec);
+    core::series::SeriesMetadata foreign;
+    foreign.x = {500.0, 501.0, 502.0};
+    foreign.integration_ms = 1;
+    auto w = core::series::open_series_writer(format == "h5" ? core::series::SeriesFormat::hdf5 : core::series::SeriesFormat::csv,
+                                              out2 / series.filename(), foreign);
+    ASSERT_TRUE(w) << w.error().what();
+    ASSERT_TRUE((*w)->close());
+    auto refused = run_command(acquire(plan, out2, true), 60s);
+    EXPECT_EQ(refused.exit_code, 1) << format << ": " << refused.output;
+    EXPECT_NE(refused.output.find(series.filename().string() +
+                                  ": cannot continue the series: the file has 3 pixels, the device 2048 (move the file away"),
+              std::string::npos)
+        << format << ": " << refused.output;
+  }
 }

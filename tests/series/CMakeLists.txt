@@ -14,7 +14,7 @@ if(NOT _h5py_rc EQUAL 0)
   return()
 endif()
 
-foreach(_case roundtrip killed)
+foreach(_case roundtrip killed resumed)
   add_test(NAME series_h5py_${_case}
     COMMAND ${RAMANBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_h5py.py
             --tool $<TARGET_FILE:ramanbench_series_tool> --work ${CMAKE_CURRENT_BINARY_DIR}/work_${_case} ${_case})

@@ -9,6 +9,9 @@ roundtrip: the tool writes FRAMES known frames; every dataset, the x axis with i
 the root attributes must equal the tool's dump of the same frames.
 killed: the tool records until this script kills it by pid (SIGKILL) after a few blocks; the
 file must open in h5py and hold a contiguous prefix of the known frames.
+resumed: as killed; then h5py grows the datasets as a kill inside a block write leaves them
+(/spectra and /raw by 3 rows, /sequence and /timestamps_s by 2, all unwritten), the tool
+continues the file to TOTAL frames, and h5py must read exactly the known frames 0 ... TOTAL-1.
 """
 import argparse
 import os
@@ -89,8 +92,8 @@ def roundtrip(tool, work):
     return errors, f"{frames} frames"
 
 
-def killed(tool, work):
-    path = os.path.join(work, "killed.h5")
+def killed(tool, work, path=None):
+    path = path or os.path.join(work, "killed.h5")
     proc = subprocess.Popen([tool, "stream", path, str(PIXELS)], stdout=subprocess.PIPE, text=True)
     try:
         last = 0
@@ -111,16 +114,36 @@ def killed(tool, work):
         return check_frames(f, want, n) + check_metadata(f), f"{n} frames after SIGKILL ({last} reported written)"
 
 
+def resumed(tool, work):
+    path = os.path.join(work, "resumed.h5")
+    errors, what = killed(tool, work, path)
+    if errors:
+        return errors, what
+    with h5py.File(path, "r+") as f:
+        n = f["sequence"].shape[0]
+        for name, grow in (("spectra", 3), ("raw", 3), ("sequence", 2), ("timestamps_s", 2)):
+            f[name].resize(n + grow, axis=0)
+    total = n + 200
+    r = subprocess.run([tool, "resume", path, str(total), str(PIXELS)], capture_output=True, text=True)
+    if r.returncode != 0:
+        return [f"resume failed ({r.returncode}): {r.stderr.strip()}"], ""
+    if f"continued after {n} frames, 3 rows cut" not in r.stdout:
+        return [f"the tool said {r.stdout.strip()!r}, expected it to continue after {n} frames and cut 3 rows"], ""
+    with h5py.File(path, "r") as f:
+        want = expected(tool, work, total)
+        return check_frames(f, want, total) + check_metadata(f), f"{total} frames after SIGKILL at {n}, 3 cut rows and a resume"
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--tool", required=True)
     ap.add_argument("--work", required=True)
-    ap.add_argument("case", choices=["roundtrip", "killed"])
+    ap.add_argument("case", choices=["roundtrip", "killed", "resumed"])
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     for name in os.listdir(a.work):
         os.remove(os.path.join(a.work, name))
-    errors, what = (roundtrip if a.case == "roundtrip" else killed)(a.tool, a.work)
+    errors, what = {"roundtrip": roundtrip, "killed": killed, "resumed": resumed}[a.case](a.tool, a.work)
     for e in errors:
         print(f"check_h5py {a.case}: {e}", file=sys.stderr)
     if errors:

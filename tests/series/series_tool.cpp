@@ -5,6 +5,8 @@
 //   ramanbench_series_tool write OUT.h5 FRAMES PIXELS
 //   ramanbench_series_tool expect OUT_PREFIX FRAMES PIXELS   -> PREFIX.counts.f64 .raw.u16 .seq.u64 .t.f64 .x.f64
 //   ramanbench_series_tool stream OUT.h5 PIXELS              (prints "written N" after each block)
+//   ramanbench_series_tool resume OUT.h5 TOTAL PIXELS        (continues OUT up to TOTAL frames;
+//                                                            prints "continued after N frames, M rows cut")
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -58,7 +60,8 @@ int main(int argc, char** argv) {
                : 1;
   }
   const bool stream = mode == "stream" && argc == 4;
-  if (!stream && !(mode == "write" && argc == 5)) return usage();
+  const bool resume = mode == "resume" && argc == 5;
+  if (!stream && !resume && !(mode == "write" && argc == 5)) return usage();
   const auto frames = stream ? 0 : std::strtoull(argv[3], nullptr, 10);
   const auto pixels = std::strtoull(argv[stream ? 3 : 4], nullptr, 10);
   auto format = series_format_from_path(out);
@@ -66,15 +69,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", format.error().what().c_str());
     return 1;
   }
-  auto w = open_series_writer(*format, out, known_metadata(pixels), {.block_frames = 16});
+  auto w = open_series_writer(*format, out, known_metadata(pixels), {.block_frames = 16, .resume = resume});
   if (!w) {
     std::fprintf(stderr, "%s\n", w.error().what().c_str());
     return 1;
   }
+  const std::uint64_t first = (*w)->next_sequence();
+  if (const auto& c = (*w)->continuation())
+    std::printf("continued after %llu frames, %llu rows cut\n", static_cast<unsigned long long>(c->frames),
+                static_cast<unsigned long long>(c->rows_cut));
   SeriesRecorder rec(std::move(*w), pixels, {.ring_capacity = 1u << 16});
   rec.start();
   std::uint64_t reported = 0;
-  for (std::uint64_t s = 0; stream || s < frames; ++s) {
+  for (std::uint64_t s = first; stream || s < frames; ++s) {
     auto r = rec.push(known_frame(s, pixels).view());
     if (!r || *r == PushOutcome::dropped) {
       std::fprintf(stderr, "frame %llu: %s\n", static_cast<unsigned long long>(s), r ? "dropped" : r.error().what().c_str());

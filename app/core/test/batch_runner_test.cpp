@@ -448,3 +448,53 @@ TEST(BatchRunner, SeriesModeNeedsSingleExposures) {
   EXPECT_NE(q.error().message.find("s.toml:"), std::string::npos) << q.error().message;
   EXPECT_NE(q.error().message.find("series_format"), std::string::npos) << q.error().message;
 }
+
+// A series ends as soon as the laser stops emitting (here the interlock opens), keeping what
+// it took; a 3000-frame series completes. (That a series longer than the laser's application
+// lease keeps it renewed shows in real time, in AcquireProcess.KilledSeriesIsContinuedByResume:
+// here virtual time makes the run short.)
+TEST(BatchRunner, LongSeriesRenewsTheLeaseAndEndsWhenTheLaserStops) {
+  TcpLaser laser;
+  test::TempDir dir;
+  const std::string text =
+      plan_text(laser.uri, "sim:usb2000plus?sample=polystyrene", 1, "series_frames = 3000\naccumulations = 1\nintegration_ms = 1\n");
+  auto rep = run_plan(load(text), options(dir.path() / "long"));  // 3 s of exposures in virtual time
+  ASSERT_TRUE(rep) << rep.error().message;
+  ASSERT_EQ(rep->outcome, RunOutcome::completed) << rep->reason;
+  auto s = core::series::read_series(dir.path() / "long" / rep->spectra.front().files.front());
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->frames(), 3000u);
+
+  // The interlock opens once the series has a few blocks on disk.
+  std::atomic<bool> done{false};
+  std::thread opener([&] {
+    while (!done) {
+      std::error_code ec;
+      for (const auto& e : std::filesystem::directory_iterator(dir.path() / "stopped", ec))
+        if (e.path().extension() == ".h5" && std::filesystem::file_size(e.path(), ec) > 2'000'000) {
+          instruments::SimFault open;
+          open.kind = instruments::SimFault::Kind::interlock_open;
+          laser.server.inject(open);
+          return;
+        }
+      std::this_thread::sleep_for(2ms);
+    }
+  });
+  auto stopped = run_plan(load(text), options(dir.path() / "stopped"));
+  done = true;
+  opener.join();
+  ASSERT_TRUE(stopped) << stopped.error().message;
+  EXPECT_EQ(stopped->outcome, RunOutcome::failed);
+  EXPECT_NE(stopped->reason.find("laser stopped emitting"), std::string::npos) << stopped->reason;
+  EXPECT_NE(stopped->reason.find("series stopped after"), std::string::npos) << stopped->reason;
+  EXPECT_FALSE(laser.server.emission_enable());
+  std::size_t kept = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path() / "stopped"))
+    if (e.path().extension() == ".h5") {
+      auto k = core::series::read_series(e.path());
+      ASSERT_TRUE(k) << k.error().message;
+      kept = k->frames();
+    }
+  EXPECT_GT(kept, 0u);
+  EXPECT_LT(kept, 3000u);
+}

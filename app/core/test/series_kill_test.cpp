@@ -1,7 +1,8 @@
 // What a SIGKILL in the middle of a series leaves: a child process records known frames as
 // fast as a 100 µs exposure would give them and reports its progress through a pipe; the
 // test kills it by pid at a different point each round and reads the file back. It must be
-// readable and hold a contiguous prefix of the frames, bit for bit.
+// readable and hold a contiguous prefix of the frames, bit for bit, and a resume must finish
+// it with every frame exactly once.
 #include <gtest/gtest.h>
 
 #include <poll.h>
@@ -92,6 +93,58 @@ TEST_P(SeriesKill, KilledRecorderLeavesAReadablePrefix) {
     auto c = read_series(path);
     ASSERT_TRUE(c) << "round " << round << ": " << c.error().what();
     ASSERT_GE(c->frames(), 1u) << "round " << round;
+    for (std::size_t i = 0; i < c->frames(); ++i) {
+      const auto f = known_frame(i, k_pixels);
+      ASSERT_EQ(c->seq[i], i) << "round " << round;
+      ASSERT_EQ(std::memcmp(&c->t_s[i], &f.t_s, sizeof(double)), 0) << "round " << round << " row " << i;
+      ASSERT_EQ(std::memcmp(&c->counts[i * k_pixels], f.counts.data(), k_pixels * sizeof(double)), 0)
+          << "round " << round << " row " << i;
+      if (!c->raw.empty()) {
+        ASSERT_EQ(std::memcmp(&c->raw[i * k_pixels], f.raw.data(), k_pixels * sizeof(std::uint16_t)), 0)
+            << "round " << round << " row " << i;
+      }
+    }
+  }
+}
+
+// A killed series resumed: the file goes on after its last complete frame (a kill inside a
+// block write leaves rows the resume cuts) and, finished, holds every frame exactly once.
+TEST_P(SeriesKill, KilledThenResumedHoldsEveryFrameOnce) {
+  ramanbench::test::TempDir dir;
+  for (int round = 0; round < std::max(4, rounds() / 2); ++round) {
+    const auto path = dir / ("resumed" + std::to_string(round) + GetParam());
+    int fds[2];
+    ASSERT_EQ(pipe(fds), 0);
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      close(fds[0]);
+      record_until_killed(path, fds[1]);
+    }
+    close(fds[1]);
+    const bool progressed = wait_for_progress(fds[0], 1 + round % 3);
+    std::this_thread::sleep_for(std::chrono::microseconds((round * 613) % 2500));
+    ASSERT_EQ(kill(pid, SIGKILL), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    close(fds[0]);
+    ASSERT_TRUE(progressed) << "round " << round;
+
+    auto format = series_format_from_path(path);
+    auto w = open_series_writer(*format, path, known_metadata(k_pixels), {.block_frames = k_block, .resume = true});
+    ASSERT_TRUE(w) << "round " << round << ": " << w.error().what();
+    ASSERT_TRUE((*w)->continuation()) << "round " << round;
+    const std::uint64_t kept = (*w)->continuation()->frames;
+    EXPECT_GE(kept, 1u) << "round " << round;
+    EXPECT_EQ((*w)->next_sequence(), kept) << "round " << round;
+    const std::uint64_t total = kept + 3 * k_block + 5;
+    for (std::uint64_t s = (*w)->next_sequence(); s < total; ++s)
+      ASSERT_TRUE((*w)->append(known_frame(s, k_pixels).view())) << "round " << round;
+    ASSERT_TRUE((*w)->close()) << "round " << round;
+
+    auto c = read_series(path);
+    ASSERT_TRUE(c) << "round " << round << ": " << c.error().what();
+    ASSERT_EQ(c->frames(), total) << "round " << round;
     for (std::size_t i = 0; i < c->frames(); ++i) {
       const auto f = known_frame(i, k_pixels);
       ASSERT_EQ(c->seq[i], i) << "round " << round;

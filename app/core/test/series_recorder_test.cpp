@@ -51,6 +51,7 @@ class GatedWriter final : public SeriesWriter {
   [[nodiscard]] std::uint64_t bytes_written() const override { return inner_->bytes_written(); }
   [[nodiscard]] std::uint64_t pending_frames() const override { return inner_->pending_frames(); }
   [[nodiscard]] std::uint64_t next_sequence() const override { return inner_->next_sequence(); }
+  [[nodiscard]] const std::optional<SeriesContinuation>& continuation() const override { return inner_->continuation(); }
 
   bool wait_entered(int n) {
     std::unique_lock lock(m_);

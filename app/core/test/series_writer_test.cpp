@@ -242,6 +242,96 @@ INSTANTIATE_TEST_SUITE_P(Formats, SeriesWriterFormats, ::testing::Values(SeriesF
                            return std::string(p.param == SeriesFormat::hdf5 ? "Hdf5" : "Csv");
                          });
 
+// --resume of either format: the file goes on after its last frame, keeps its own start time
+// (timestamps count from it), and a file of another series is refused, untouched, with the
+// difference named.
+TEST_P(SeriesWriterFormats, ResumeContinuesAfterTheLastFrameAndKeepsTheFilesStart) {
+  ramanbench::test::TempDir dir;
+  const auto path = file(dir);
+  const auto meta = known_metadata(k_pixels);
+  {
+    auto w = open_series_writer(GetParam(), path, meta, {.block_frames = 3});
+    ASSERT_TRUE(w);
+    for (std::uint64_t s = 0; s < 5; ++s) ASSERT_TRUE((*w)->append(known_frame(s, k_pixels).view()));
+    ASSERT_TRUE((*w)->close());
+    EXPECT_FALSE((*w)->continuation());
+  }
+  auto later = meta;
+  later.start_time_utc = "2026-12-15T08:00:00.000Z";
+  auto w = open_series_writer(GetParam(), path, later, {.block_frames = 3, .resume = true});
+  ASSERT_TRUE(w) << w.error().what();
+  ASSERT_TRUE((*w)->continuation());
+  EXPECT_EQ((*w)->continuation()->frames, 5u);
+  EXPECT_EQ((*w)->continuation()->rows_cut, 0u);
+  EXPECT_EQ((*w)->continuation()->start_time_utc, meta.start_time_utc);
+  EXPECT_TRUE(same_bits((*w)->continuation()->last_t_s, known_frame(4, k_pixels).t_s));
+  EXPECT_EQ((*w)->next_sequence(), 5u);
+  for (std::uint64_t s = 5; s < 12; ++s) ASSERT_TRUE((*w)->append(known_frame(s, k_pixels).view()));
+  ASSERT_TRUE((*w)->close());
+  EXPECT_EQ((*w)->frames_written(), 7u);
+  auto c = read_series(path);
+  ASSERT_TRUE(c) << c.error().what();
+  expect_known_frames(*c, 12, with_raw());
+  expect_metadata(c->meta, meta);
+}
+
+TEST_P(SeriesWriterFormats, ResumeRefusesAnotherSeriesAndLeavesTheFileAlone) {
+  ramanbench::test::TempDir dir;
+  const auto path = file(dir);
+  const auto meta = known_metadata(k_pixels);
+  {
+    auto w = open_series_writer(GetParam(), path, meta, {.block_frames = 2});
+    ASSERT_TRUE(w);
+    for (std::uint64_t s = 0; s < 4; ++s) ASSERT_TRUE((*w)->append(known_frame(s, k_pixels).view()));
+    ASSERT_TRUE((*w)->close());
+  }
+  const auto before = read_file(path);
+  ASSERT_TRUE(before);
+  std::vector<std::pair<SeriesMetadata, std::string>> others;
+  others.emplace_back(known_metadata(k_pixels + 1), "the file has 64 pixels, the device 65");
+  auto shifted = meta;
+  shifted.x[7] = std::nextafter(shifted.x[7], 1e9);
+  others.emplace_back(shifted, "the x axis differs from the device's at pixel 7 (342.09864197523086 in the file, 342.0986419752309 now)");
+  auto slower = meta;
+  slower.integration_ms = 2.5;
+  others.emplace_back(slower, "the file's integration is 1.25 ms, this run's 2.5 ms");
+  auto other_unit = meta;
+  other_unit.serial = "SIM-0099";
+  others.emplace_back(other_unit, "the file was recorded by serial SIM-0042, the device now is serial SIM-0099");
+  auto shift_axis = meta;
+  shift_axis.x_unit = "cm-1";
+  others.emplace_back(shift_axis, "x is in nm in the file, in cm-1 now");
+  if (GetParam() == SeriesFormat::hdf5) {
+    auto no_raw = meta;
+    no_raw.store_raw = false;
+    others.emplace_back(no_raw, "the file keeps raw counts and this run does not");
+  }
+  for (const auto& [other, why] : others) {
+    auto w = open_series_writer(GetParam(), path, other, {.resume = true});
+    ASSERT_FALSE(w) << why;
+    EXPECT_EQ(w.error().message, path.string() + ": cannot continue the series: " + why +
+                                     " (move the file away to take the series again)");
+    auto after = read_file(path);
+    ASSERT_TRUE(after);
+    EXPECT_TRUE(*after == *before) << why << ": the file changed";
+  }
+  // Not a series at all: refused, never replaced.
+  const auto junk = dir / path.filename().string().insert(0, "junk-");
+  { std::ofstream(junk) << "precious\n"; }
+  auto j = open_series_writer(GetParam(), junk, meta, {.resume = true});
+  ASSERT_FALSE(j);
+  EXPECT_EQ(j.error().message.rfind(junk.string(), 0), 0u) << j.error().message;
+  auto text = read_file(junk);
+  ASSERT_TRUE(text);
+  EXPECT_EQ(*text, "precious\n");
+  // Nothing to continue: a new file.
+  const auto fresh = dir / path.filename().string().insert(0, "fresh-");
+  auto f = open_series_writer(GetParam(), fresh, meta, {.resume = true});
+  ASSERT_TRUE(f) << f.error().what();
+  EXPECT_FALSE((*f)->continuation());
+  EXPECT_EQ((*f)->next_sequence(), 0u);
+}
+
 TEST(CsvSeriesWriter, ResumeDropsTheCutRowAndContinuesTheSequence) {
   ramanbench::test::TempDir dir;
   const auto path = dir / "series.csv";

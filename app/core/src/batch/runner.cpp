@@ -521,24 +521,38 @@ struct Runner {
     const auto& ex = s.excitations[step.excitation];
     const std::string name = step.stem + (s.series_format == "csv" ? ".series.csv" : ".h5");
     const fs::path path = opt.out_dir / name;
-    std::error_code ec;
-    fs::remove(path, ec);  // a series a crash cut short is taken again whole
+    // A series a crash cut short is continued after its last complete frame on --resume; a
+    // file that cannot be continued stops the run with the reason (series_writer.hpp).
+    series::SeriesOptions so;
+    so.writer.resume = opt.resume;
+    if (!opt.resume) {
+      std::error_code ec;
+      fs::remove(path, ec);
+    }
     progress(fmt::format("{} {:.2f} nm repeat {}/{}: series of {}", s.name, ex.wavelength_nm, step.repeat, s.repeats,
                          *s.series_frames));
-    series::SeriesOptions so;
     so.frames = static_cast<std::uint64_t>(*s.series_frames);
     so.integration = std::chrono::microseconds(static_cast<long long>(std::llround(integration_ms * 1000)));
     so.out = path;
     const auto before = laser->snapshot();
     so.excitation_nm = before->status.actual_wavelength_nm.value_or(ex.wavelength_nm);
     so.power_mw = before->status.actual_power_mw.value_or(set_power_mw);
+    // A series outlasts the laser's application lease: renew it every frame, and end the
+    // series as soon as the laser stops emitting (interlock, fault, lost link).
+    so.on_frame = [this]() -> Result<void> {
+      laser->renew();
+      return check_emitting();
+    };
     auto rep = series::run_series(dev, so, opt.stop);
     if (!rep) return fail(rep.error().code, fmt::format("{}: {}", step.stem, rep.error().message));
+    if (rep->continued)
+      log(fmt::format("{}: continued {} after its {} complete frames{}", step.stem, name, rep->continued->frames,
+                      rep->continued->rows_cut ? fmt::format(" ({} incomplete rows cut)", rep->continued->rows_cut) : ""));
     if (auto c = check_emitting(); !c) return tl::unexpected(c.error());
     if (rep->stats.overflowed())
       log(fmt::format("warning: {}: series dropped {} of {} frames (ring overflow)", step.stem, rep->stats.frames_dropped,
                       rep->stats.frames_acquired));
-    log(fmt::format("{}: {} frames in {:.2f} s -> {}", step.stem, rep->stats.frames_written,
+    log(fmt::format("{}: {} frames in {:.2f} s -> {}", step.stem, rep->stats.frames_written + (rep->continued ? rep->continued->frames : 0),
                     std::chrono::duration<double>(rep->elapsed).count(), name));
     SummaryRow row;
     row.step = step.index;

@@ -8,6 +8,7 @@
 #include "csv_series_format.hpp"
 #include "posix_file.hpp"
 #include "ramanbench/core/series/series_writer.hpp"
+#include "series_continuation.hpp"
 #include "ramanbench/spectra/atomic_file.hpp"
 #include "ramanbench/version.hpp"
 
@@ -127,6 +128,8 @@ class CsvSeriesWriter final : public SeriesWriter {
   [[nodiscard]] std::uint64_t bytes_written() const override { return bytes_; }
   [[nodiscard]] std::uint64_t pending_frames() const override { return pending_; }
   [[nodiscard]] std::uint64_t next_sequence() const override { return next_seq_; }
+  [[nodiscard]] const std::optional<SeriesContinuation>& continuation() const override { return continuation_; }
+  void set_continuation(SeriesContinuation c) { continuation_ = std::move(c); }
 
  private:
   PosixFile file_;
@@ -139,6 +142,7 @@ class CsvSeriesWriter final : public SeriesWriter {
   std::uint64_t bytes_;
   std::uint64_t next_seq_;
   std::optional<Error> error_;
+  std::optional<SeriesContinuation> continuation_;
 };
 
 // Continues an existing series: same column row, cut last line removed.
@@ -146,10 +150,7 @@ Result<std::unique_ptr<SeriesWriter>> resume_csv(const std::filesystem::path& pa
                                                  const SeriesWriterOptions& options) {
   auto existing = read_csv_series(path);
   if (!existing) return tl::unexpected(existing.error());
-  if (existing->meta.x != meta.x)
-    return fail(Errc::invalid_argument,
-                fmt::format("{}: cannot continue: the file's x axis ({} pixels) differs from the device's ({} pixels)",
-                            path.string(), existing->meta.x.size(), meta.x.size()));
+  if (auto same = check_same_series(path, existing->meta, meta, false); !same) return tl::unexpected(same.error());
   auto text = read_file(path);
   if (!text) return tl::unexpected(text.error());
   const std::size_t column_row = text->find("\nseq,t_s");
@@ -162,6 +163,8 @@ Result<std::unique_ptr<SeriesWriter>> resume_csv(const std::filesystem::path& pa
   if (auto t = file->truncate(keep); !t) return tl::unexpected(t.error());
   const std::uint64_t next = existing->seq.empty() ? 0 : existing->seq.back() + 1;
   auto w = std::make_unique<CsvSeriesWriter>(std::move(*file), path, meta.x.size(), options, keep, next);
+  w->set_continuation({existing->frames(), existing->cut_last_line ? 1u : 0u, existing->meta.start_time_utc,
+                       existing->t_s.empty() ? 0.0 : existing->t_s.back()});
   return std::unique_ptr<SeriesWriter>(std::move(w));
 }
 

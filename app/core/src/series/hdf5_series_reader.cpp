@@ -8,37 +8,11 @@
 
 namespace ramanbench::core::series {
 
+using h5::dims_of;
+using h5::read_double_attr;
+using h5::read_string_attr;
+
 namespace {
-
-std::optional<std::string> read_string_attr(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) <= 0) return std::nullopt;
-  h5::Id attr(H5Aopen(obj, name, H5P_DEFAULT));
-  h5::Id type(H5Tcopy(H5T_C_S1));
-  H5Tset_size(type.get(), H5T_VARIABLE);
-  H5Tset_cset(type.get(), H5T_CSET_UTF8);
-  char* p = nullptr;
-  if (!attr.valid() || H5Aread(attr.get(), type.get(), &p) < 0 || !p) return std::nullopt;
-  std::string s(p);
-  H5free_memory(p);
-  return s;
-}
-
-std::optional<double> read_double_attr(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) <= 0) return std::nullopt;
-  h5::Id attr(H5Aopen(obj, name, H5P_DEFAULT));
-  double v = 0;
-  if (!attr.valid() || H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v) < 0) return std::nullopt;
-  return v;
-}
-
-// Dimensions of a dataset (rank 1 or 2; a missing second dimension is 1).
-std::optional<std::array<hsize_t, 2>> dims_of(hid_t ds) {
-  h5::Id space(H5Dget_space(ds));
-  std::array<hsize_t, 2> d{0, 1};
-  const int rank = H5Sget_simple_extent_ndims(space.get());
-  if (rank < 1 || rank > 2 || H5Sget_simple_extent_dims(space.get(), d.data(), nullptr) < 0) return std::nullopt;
-  return d;
-}
 
 template <class T>
 Result<void> read_all(hid_t file, const std::filesystem::path& path, const char* name, hid_t mem_type, hsize_t rows,

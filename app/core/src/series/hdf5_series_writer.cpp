@@ -14,14 +14,19 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
+#include <limits>
+#include <tuple>
 
 #include "hdf5_support.hpp"
 #include "posix_file.hpp"
 #include "ramanbench/core/series/series_writer.hpp"
 #include "ramanbench/version.hpp"
+#include "series_continuation.hpp"
 
 namespace ramanbench::core::series {
 
@@ -117,6 +122,90 @@ class Hdf5SeriesWriter final : public SeriesWriter {
     return {};
   }
 
+  // Continues an existing series (holding the library lock): checks that it describes the
+  // same series, cuts the rows a kill during a block write left incomplete (beyond the
+  // shortest dataset, or whose sequence number or timestamp does not follow), and appends
+  // after the last complete frame.
+  Result<void> reopen(const SeriesMetadata& meta) {
+    auto refuse = [&](const std::string& why) {
+      return fail(Errc::parse_error, fmt::format("{}: cannot continue the series: {}{}", path_.string(), why, k_continue_hint));
+    };
+    file_ = h5::Id(H5Fopen(path_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+    if (!file_.valid()) {
+      Error e = h5::error(path_, "cannot continue the series: HDF5 cannot open the file");
+      e.message += k_continue_hint;
+      return tl::unexpected(e);
+    }
+    const hid_t f = file_.get();
+    if (h5::read_string_attr(f, "format").value_or("") != k_format)
+      return refuse(fmt::format("not a RamanBench series (root attribute format is not {})", k_format));
+    SeriesMetadata in_file;
+    in_file.serial = h5::read_string_attr(f, "serial").value_or("");
+    in_file.integration_ms = h5::read_double_attr(f, "integration_ms").value_or(std::numeric_limits<double>::quiet_NaN());
+    in_file.start_time_utc = h5::read_string_attr(f, "start_time_utc").value_or("");
+    in_file.store_raw = H5Lexists(f, "raw", H5P_DEFAULT) > 0;
+    {
+      h5::Id x(H5Dopen2(f, "x", H5P_DEFAULT));
+      const auto d = x.valid() ? h5::dims_of(x.get()) : std::nullopt;
+      if (!d || (*d)[1] != 1) return refuse("no readable /x");
+      in_file.x.resize(static_cast<std::size_t>((*d)[0]));
+      in_file.x_unit = h5::read_string_attr(x.get(), "unit").value_or("");
+      if (H5Dread(x.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, in_file.x.data()) < 0)
+        return tl::unexpected(h5::error(path_, "cannot continue the series: cannot read /x"));
+    }
+    if (auto same = check_same_series(path_, in_file, meta, true); !same) return tl::unexpected(same.error());
+    spectra_ = h5::Id(H5Dopen2(f, "spectra", H5P_DEFAULT));
+    if (store_raw_) raw_ds_ = h5::Id(H5Dopen2(f, "raw", H5P_DEFAULT));
+    seq_ds_ = h5::Id(H5Dopen2(f, "sequence", H5P_DEFAULT));
+    t_ds_ = h5::Id(H5Dopen2(f, "timestamps_s", H5P_DEFAULT));
+    if (!spectra_.valid() || (store_raw_ && !raw_ds_.valid()) || !seq_ds_.valid() || !t_ds_.valid())
+      return refuse("a dataset of the layout is missing (/spectra, /raw, /sequence, /timestamps_s)");
+    hsize_t rows = std::numeric_limits<hsize_t>::max();
+    hsize_t longest = 0;
+    for (hid_t ds : {spectra_.get(), raw_ds_.get(), seq_ds_.get(), t_ds_.get()}) {
+      if (ds < 0) continue;
+      const auto d = h5::dims_of(ds);
+      if (!d) return refuse("a dataset has no simple shape");
+      rows = std::min(rows, (*d)[0]);
+      longest = std::max(longest, (*d)[0]);
+    }
+    const auto sd = h5::dims_of(spectra_.get());
+    if ((*sd)[1] != pixels_) return refuse(fmt::format("/spectra has {} columns, the device {} pixels", (*sd)[1], pixels_));
+    std::vector<std::uint64_t> seq(static_cast<std::size_t>(rows));
+    std::vector<double> t(static_cast<std::size_t>(rows));
+    if (rows > 0) {
+      const hsize_t count = rows;
+      h5::Id mem(H5Screate_simple(1, &count, nullptr));
+      for (auto [ds, type, data] : {std::tuple{seq_ds_.get(), H5T_NATIVE_UINT64, static_cast<void*>(seq.data())},
+                                    std::tuple{t_ds_.get(), H5T_NATIVE_DOUBLE, static_cast<void*>(t.data())}}) {
+        h5::Id space(H5Dget_space(ds));
+        const hsize_t start = 0;
+        if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr) < 0 ||
+            H5Dread(ds, type, mem.get(), space.get(), H5P_DEFAULT, data) < 0)
+          return tl::unexpected(h5::error(path_, "cannot continue the series: cannot read /sequence and /timestamps_s"));
+      }
+    }
+    // Unwritten rows read as the fill value 0, so a row that does not follow its predecessor
+    // (or a non-finite time) marks where complete frames end.
+    std::size_t keep = 0;
+    while (keep < seq.size() && std::isfinite(t[keep]) && (keep == 0 || (seq[keep] > seq[keep - 1] && t[keep] >= t[keep - 1])))
+      ++keep;
+    if (keep != longest) {
+      for (hid_t ds : {spectra_.get(), raw_ds_.get(), seq_ds_.get(), t_ds_.get()}) {
+        if (ds < 0) continue;
+        const std::array<hsize_t, 2> dims{keep, static_cast<hsize_t>(pixels_)};
+        if (H5Dset_extent(ds, dims.data()) < 0)
+          return tl::unexpected(h5::error(path_, "cannot continue the series: cannot cut the incomplete rows"));
+      }
+      if (H5Fflush(f, H5F_SCOPE_LOCAL) < 0) return tl::unexpected(h5::error(path_, "cannot continue the series: flush"));
+    }
+    base_ = keep;
+    next_seq_ = keep > 0 ? seq[keep - 1] + 1 : 0;
+    continuation_ = SeriesContinuation{keep, longest - keep, in_file.start_time_utc, keep > 0 ? t[keep - 1] : 0.0};
+    update_size();
+    return {};
+  }
+
   Result<void> append(const SeriesFrameView& f) override {
     if (error_) return tl::unexpected(*error_);
     if (!file_.valid()) return fail(Errc::invalid_argument, fmt::format("{}: series file already closed", path_.string()));
@@ -137,10 +226,10 @@ class Hdf5SeriesWriter final : public SeriesWriter {
     if (seq_.empty() || !file_.valid()) return {};
     h5::LibraryLock lock;
     if (auto r = reserve_space(); !r) {
-      error_ = Error{r.error().code, fmt::format("{} ({} frames kept)", r.error().message, frames_)};
+      error_ = Error{r.error().code, fmt::format("{} ({} frames kept)", r.error().message, base_ + frames_)};
       return tl::unexpected(*error_);
     }
-    const auto first = static_cast<hsize_t>(frames_);
+    const auto first = static_cast<hsize_t>(base_ + frames_);
     const auto rows = static_cast<hsize_t>(seq_.size());
     const auto px = static_cast<hsize_t>(pixels_);
     const bool ok = append_rows(spectra_.get(), H5T_NATIVE_DOUBLE, 2, first, rows, px, counts_.data()) &&
@@ -150,7 +239,7 @@ class Hdf5SeriesWriter final : public SeriesWriter {
                     H5Fflush(file_.get(), H5F_SCOPE_LOCAL) >= 0;
     if (!ok) {
       Error e = h5::error(path_, "write failed");
-      e.message += fmt::format(" ({} frames kept)", frames_);
+      e.message += fmt::format(" ({} frames kept)", base_ + frames_);
       error_ = e;
       // Shrink back to the frames that were complete, so the file's extents name no rows
       // whose data never reached the disk (best effort: the disk may refuse this too).
@@ -198,6 +287,7 @@ class Hdf5SeriesWriter final : public SeriesWriter {
   [[nodiscard]] std::uint64_t pending_frames() const override { return seq_.size(); }
   [[nodiscard]] bool created() const { return created_; }
   [[nodiscard]] std::uint64_t next_sequence() const override { return next_seq_; }
+  [[nodiscard]] const std::optional<SeriesContinuation>& continuation() const override { return continuation_; }
 
  private:
   // Makes sure the file has room past HDF5's recorded end for the block in hand: its chunks
@@ -239,12 +329,14 @@ class Hdf5SeriesWriter final : public SeriesWriter {
   std::vector<std::uint16_t> raw_;
   std::vector<std::uint64_t> seq_;
   std::vector<double> t_;
-  std::uint64_t frames_ = 0;
+  std::uint64_t base_ = 0;    // rows the file held before this writer (a resume)
+  std::uint64_t frames_ = 0;  // rows this writer wrote
   std::uint64_t bytes_ = 0;
   std::uint64_t next_seq_ = 0;
   std::optional<Error> error_;
   int reserve_fd_ = -1;
   bool created_ = false;
+  std::optional<SeriesContinuation> continuation_;
 };
 
 }  // namespace
@@ -252,13 +344,12 @@ class Hdf5SeriesWriter final : public SeriesWriter {
 Result<std::unique_ptr<SeriesWriter>> open_hdf5_series_writer(const std::filesystem::path& path, const SeriesMetadata& meta,
                                                               const SeriesWriterOptions& options) {
   if (meta.x.empty()) return fail(Errc::invalid_argument, fmt::format("{}: series metadata has no x axis", path.string()));
-  if (options.resume && std::filesystem::exists(path))
-    return fail(Errc::unsupported, fmt::format("{}: HDF5 series are not continued; start a new file", path.string()));
   auto w = std::make_unique<Hdf5SeriesWriter>(path, meta.x.size(), meta.store_raw, options.block_frames);
+  const bool resume = options.resume && std::filesystem::exists(path);
   Result<void> r;
   {
     h5::LibraryLock lock;
-    r = w->create(meta);
+    r = resume ? w->reopen(meta) : w->create(meta);
   }
   if (!r) {
     const bool ours = w->created();  // never remove a file that was there before

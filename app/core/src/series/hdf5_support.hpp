@@ -5,8 +5,10 @@
 
 #include <hdf5.h>
 
+#include <array>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -48,6 +50,12 @@ class Id {
  private:
   hid_t id_ = H5I_INVALID_HID;
 };
+
+// Root or dataset attributes as the writer stores them (UTF-8 variable strings, float64).
+std::optional<std::string> read_string_attr(hid_t obj, const char* name);
+std::optional<double> read_double_attr(hid_t obj, const char* name);
+// Dimensions of a dataset (rank 1 or 2; a missing second dimension is 1).
+std::optional<std::array<hsize_t, 2>> dims_of(hid_t dataset);
 
 // "PATH: WHAT: <the system's or the library's reason>", from the current error stack.
 Error error(const std::filesystem::path& path, std::string_view what, Errc code = Errc::io_error);

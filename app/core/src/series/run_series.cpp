@@ -3,6 +3,8 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <ctime>
 
 #include "ramanbench/version.hpp"
@@ -19,6 +21,23 @@ std::string utc_now_iso8601() {
   const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
   return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour,
                      tm.tm_min, tm.tm_sec, ms);
+}
+
+// Seconds from an ISO 8601 UTC time as written above ("2026-12-14T22:31:05.123Z") to now.
+std::optional<double> seconds_since(const std::string& iso) {
+  std::tm tm{};
+  int ms = 0;
+  char dot = 0;
+  const int n = std::sscanf(iso.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%c%3d", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour,
+                            &tm.tm_min, &tm.tm_sec, &dot, &ms);
+  if (n < 6) return std::nullopt;
+  if (n < 8 || dot != '.') ms = 0;
+  tm.tm_year -= 1900;
+  tm.tm_mon -= 1;
+  const std::time_t t = timegm(&tm);
+  if (t == static_cast<std::time_t>(-1)) return std::nullopt;
+  const auto start = std::chrono::system_clock::from_time_t(t) + std::chrono::milliseconds(ms);
+  return std::chrono::duration<double>(std::chrono::system_clock::now() - start).count();
 }
 
 }  // namespace
@@ -55,6 +74,12 @@ Result<SeriesReport> run_series(instruments::Spectrometer& spectrometer, const S
   auto writer = open_series_writer(format, options.out, meta, options.writer);
   if (!writer) return tl::unexpected(writer.error());
   const std::uint64_t first_seq = (*writer)->next_sequence();
+  const std::optional<SeriesContinuation> continued = (*writer)->continuation();
+  const std::uint64_t already = continued ? continued->frames : 0;
+  // A continued file's timestamps go on counting from its own start: the time from its
+  // start_time_utc to now, and never less than its last frame's.
+  double t_offset_s = 0;
+  if (continued) t_offset_s = std::max(continued->last_t_s, seconds_since(continued->start_time_utc).value_or(0.0));
   SeriesRecorder recorder(std::move(*writer), meta.pixel_count(), options.recorder);
   recorder.start();
 
@@ -68,7 +93,7 @@ Result<SeriesReport> run_series(instruments::Spectrometer& spectrometer, const S
       reason = "cancelled";
       break;
     }
-    if (options.frames && taken >= *options.frames) {
+    if (options.frames && already + taken >= *options.frames) {
       reason = "frames";
       break;
     }
@@ -85,7 +110,7 @@ Result<SeriesReport> run_series(instruments::Spectrometer& spectrometer, const S
       fault = frame.error();
       break;
     }
-    const double t_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double t_s = t_offset_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     auto pushed = recorder.push(SeriesFrameView{seq, t_s, frame->raw, frame->counts});
     if (!pushed) {
       fault = pushed.error();
@@ -93,6 +118,12 @@ Result<SeriesReport> run_series(instruments::Spectrometer& spectrometer, const S
     }
     ++seq;
     ++taken;
+    if (options.on_frame) {
+      if (auto ok = options.on_frame(); !ok) {
+        fault = ok.error();
+        break;
+      }
+    }
   }
   const auto elapsed = std::chrono::steady_clock::now() - t0;
   auto finished = recorder.finish();
@@ -100,8 +131,8 @@ Result<SeriesReport> run_series(instruments::Spectrometer& spectrometer, const S
   if (!finished) return tl::unexpected(finished.error());  // the writer's error names the file and what it kept
   if (fault)
     return fail(fault->code, fmt::format("{} (series stopped after {} frames; {} keeps {})", fault->message, taken,
-                                         options.out.string(), finished->frames_written));
-  return SeriesReport{options.out, *finished, reason, std::chrono::duration_cast<std::chrono::nanoseconds>(elapsed)};
+                                         options.out.string(), already + finished->frames_written));
+  return SeriesReport{options.out, *finished, reason, std::chrono::duration_cast<std::chrono::nanoseconds>(elapsed), continued};
 }
 
 }  // namespace ramanbench::core::series

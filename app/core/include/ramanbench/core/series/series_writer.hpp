@@ -32,11 +32,21 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "ramanbench/core/series/series_types.hpp"
 
 namespace ramanbench::core::series {
+
+// What a resumed file already held when its writer opened it.
+struct SeriesContinuation {
+  std::uint64_t frames = 0;        // complete frames kept from the earlier run(s)
+  std::uint64_t rows_cut = 0;      // incomplete rows a crash left after them, removed
+  std::string start_time_utc;      // the file's own: timestamps go on counting from it
+  double last_t_s = 0;             // timestamp of the last frame kept (0 when none)
+};
 
 class SeriesWriter {
  public:
@@ -55,16 +65,21 @@ class SeriesWriter {
   [[nodiscard]] virtual std::uint64_t pending_frames() const = 0;  // collected, not yet written
   // Sequence number the next frame should carry (0, or one past the last row on resume).
   [[nodiscard]] virtual std::uint64_t next_sequence() const = 0;
+  // Set when the writer continued an existing file; frames_written() counts this writer's only.
+  [[nodiscard]] virtual const std::optional<SeriesContinuation>& continuation() const = 0;
 };
 
 struct SeriesWriterOptions {
   std::size_t block_frames = 64;  // frames per write (and HDF5 chunk rows)
-  // CSV only: an existing file is continued after its last complete row (a cut last line is
-  // truncated); its header must describe the same pixels. HDF5 files are never continued.
+  // An existing file is continued after its last complete frame: CSV cuts a partial last line;
+  // HDF5 cuts rows beyond the shortest dataset and rows whose sequence number does not follow
+  // (what a kill during a block write can leave). The file must describe the same series
+  // (pixels, x axis and unit, integration, serial, raw counts); otherwise, or when the file is
+  // not a readable series, the error names the file and says why. A missing file is created.
   bool resume = false;
 };
 
-// Create the file (it must not exist, except for a CSV resume) and write the metadata.
+// Create the file (it must not exist, except for a resume) and write the metadata.
 // Errors (folder missing or not writable, file exists) come before any frame is taken.
 Result<std::unique_ptr<SeriesWriter>> open_hdf5_series_writer(const std::filesystem::path& path,
                                                               const SeriesMetadata& meta,
