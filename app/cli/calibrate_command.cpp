@@ -47,6 +47,11 @@ int run_calibrate(const CalibrateArgs& a) {
   fmt::print("bias = {:.4g} +- {:.2g} rad/s; mean NIS {:.3f} in [{:.3f}, {:.3f}]; {} shots, {} gated, {} ambiguous\n",
              rep.bias_rad_s.value, rep.bias_rad_s.sigma, rep.mean_nis, rep.nis_bounds.first, rep.nis_bounds.second,
              rep.shots, rep.gated, rep.ambiguous);
+  if (rep.noise_adaptive)
+    fmt::print("read-out noise {:.3f} +- {:.2g} x the [filter] assumption\n", rep.noise_scale.value, rep.noise_scale.sigma);
+  // A run that is not usable says why in its one error line; its warnings are in R.json.
+  if (rep.status == cal::CascadeStatus::converged)
+    for (const auto& w : rep.warnings) fmt::print(stderr, "ramanbench calibrate: warning: {}\n", w);
   fmt::print("status {} -> {}\n", cal::to_string(rep.status), a.out);
   if (rep.status != cal::CascadeStatus::converged)
     return report_error("calibrate", fmt::format("{}: {}: no usable estimate{}{}", a.measurements, cal::to_string(rep.status),

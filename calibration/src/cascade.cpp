@@ -5,6 +5,8 @@
 #include <cmath>
 #include <fmt/core.h>
 
+#include "ramanbench/calibration/noise_scale.hpp"
+
 namespace ramanbench::calibration {
 
 std::string_view to_string(CascadeStatus s) {
@@ -50,7 +52,11 @@ std::string impossible(const ModelParams<double>& p) {
 }
 }  // namespace
 
-CascadeResult run_cascade(const MeasurementSet& m, const Scenario& sc) {
+namespace {
+
+// One pass over the shots; R = s R0 with s estimated from the innovations as it goes
+// (starting at s0) when the filter adapts its noise, else R = R0.
+CascadeResult run_pass(const MeasurementSet& m, const Scenario& sc, double s0) {
   const SensorModel model(sc.sensor);
   const FilterConfig& fc = sc.filter;
   auto [x1_0, x2_0] = normalised_states(sc.nominal);
@@ -63,6 +69,7 @@ CascadeResult run_cascade(const MeasurementSet& m, const Scenario& sc) {
   const Vec2 nom2 = x2_0;
 
   CascadeResult r;
+  NoiseScaleEstimator noise(s0, fc.noise_prior_shots);
   r.prior_value = to_file_units(sc.nominal);
   r.prior_sigma = to_file_units(sc.nominal_sigma);
   r.shots.reserve(m.shots.size());
@@ -85,7 +92,7 @@ CascadeResult run_cascade(const MeasurementSet& m, const Scenario& sc) {
       remaining -= dt;
     }
     if (in.t_s > t_prev) {
-      const Propagation2 pr = ekf2_propagation(fc, in.t_s - t_prev, sc.sensor.cycle_s, sc.nominal_sigma.laser_phase_rad);
+      const Propagation2 pr = ekf2_propagation(fc, in.t_s - t_prev, sc.sensor.cycle_s, fc.laser_phase_sigma_rad);
       ekf2.x() -= nom2;
       ekf2.predict_diagonal(pr.phi, pr.qd);
       ekf2.x() += nom2;
@@ -105,19 +112,26 @@ CascadeResult run_cascade(const MeasurementSet& m, const Scenario& sc) {
       U1 += P12 * e2.H;
       U2 += P12.transpose() * e1.H;
     }
-    const double R = measurement_variance(sc.noise, e2.probability);
+    const double R0 = measurement_variance(fc.assumed_noise, e2.probability);
+    const double s_used = fc.adaptive_noise ? noise.scale() : 1.0;
+    const double R = s_used * R0;
     ShotRecord rec;
     rec.t_s = in.t_s;
     rec.innovation = shot.probability - e2.probability;
-    rec.variance = e1.H.dot(U1) + e2.H.dot(U2) + R;
+    const double hph = e1.H.dot(U1) + e2.H.dot(U2);
+    rec.variance = hph + R;
     rec.nis = rec.innovation * rec.innovation / rec.variance;
     rec.phase_sigma_rad = std::sqrt(e1.H_phase.dot(ekf1.P() * e1.H_phase) + e2.H_phase.dot(ekf2.P() * e2.H_phase));
+    const double gate = fc.adaptive_noise ? adaptive_nis_gate(fc.gate_nis, noise.effective_shots()) : fc.gate_nis;
+    // Every unambiguous shot informs the noise scale, gated or not, so that a noise larger
+    // than assumed cannot shut out the shots that show it.
+    if (fc.adaptive_noise && rec.phase_sigma_rad <= fc.ambiguity_phase_sigma_rad) noise.add(rec.innovation, hph, R0, s_used);
 
     // 3. Use the shot only when its fringe is unambiguous and its innovation plausible.
     if (rec.phase_sigma_rad > fc.ambiguity_phase_sigma_rad) {
       rec.use = ShotUse::ambiguous;
       ++r.ambiguous;
-    } else if (!(rec.nis <= fc.gate_nis)) {
+    } else if (!(rec.nis <= gate)) {
       rec.use = ShotUse::gated;
       ++r.gated;
       nis_sum += rec.nis;  // the consistency test sees every unambiguous shot, gated or not
@@ -159,6 +173,9 @@ CascadeResult run_cascade(const MeasurementSet& m, const Scenario& sc) {
       break;
     }
   }
+  r.noise_scale = noise.sigma_ratio();
+  r.noise_scale_sigma = noise.sigma_ratio_sigma();
+  r.noise_adaptive = fc.adaptive_noise;
   r.x1 = ekf1.x();
   r.P1 = ekf1.P();
   r.x2 = ekf2.x();
@@ -181,6 +198,11 @@ CascadeResult run_cascade(const MeasurementSet& m, const Scenario& sc) {
     r.reason = fmt::format("{} of {} shots rejected by the innovation gate (more than {:.1f} %): the model or the "
                            "priors do not fit the measurements (fringe slip or wrong nominal values)",
                            r.gated, r.shots.size(), 100 * fc.max_gated_fraction);
+  } else if (r.noise_adaptive && r.noise_scale > fc.max_noise_scale) {
+    r.status = CascadeStatus::diverged;
+    r.reason = fmt::format("the innovations are {:.3g} times the assumed read-out noise (more than max_noise_scale {:g}): "
+                           "the model or the priors do not fit the measurements; that is not noise",
+                           r.noise_scale, fc.max_noise_scale);
   } else if (r.mean_nis > 2.0 * r.nis_bounds.second) {
     r.status = CascadeStatus::diverged;
     r.reason = fmt::format("mean NIS {:.3g} far above its 95 % bound {:.3g}: the filter is inconsistent", r.mean_nis,
@@ -189,6 +211,16 @@ CascadeResult run_cascade(const MeasurementSet& m, const Scenario& sc) {
     r.status = CascadeStatus::converged;
   }
   return r;
+}
+
+}  // namespace
+
+CascadeResult run_cascade(const MeasurementSet& m, const Scenario& sc) {
+  if (!sc.filter.adaptive_noise) return run_pass(m, sc, 1.0);
+  // A first pass finds the noise scale; the second starts from it, so that no shot is weighed
+  // with the assumption once the data have shown it wrong. The second pass is the result.
+  const CascadeResult first = run_pass(m, sc, 1.0);
+  return run_pass(m, sc, first.noise_scale * first.noise_scale);
 }
 
 }  // namespace ramanbench::calibration

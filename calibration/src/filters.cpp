@@ -73,7 +73,7 @@ Evaluation2 evaluate_ekf2(const SensorModel& model, const Vec1& x1, const Vec2& 
   return e;
 }
 
-double measurement_variance(const NoiseConfig& noise, double p) {
+double measurement_variance(const ReadoutNoise& noise, double p) {
   double var = noise.probability_sigma * noise.probability_sigma;
   if (noise.atom_number > 0) var += std::clamp(p * (1.0 - p), 0.0, 0.25) / noise.atom_number;
   return var;

@@ -82,6 +82,14 @@ CalibrationReport make_report(const CascadeResult& r, const MeasurementSet& m, c
   rep.mean_nis = r.mean_nis;
   rep.nis_bounds = r.nis_bounds;
   for (const auto& s : r.shots) rep.max_phase_sigma_rad = std::max(rep.max_phase_sigma_rad, s.phase_sigma_rad);
+  rep.noise_scale = {r.noise_scale, r.noise_scale_sigma};
+  rep.noise_adaptive = r.noise_adaptive;
+  rep.assumed_noise = sc.filter.assumed_noise;
+  if (r.noise_adaptive && (r.noise_scale < 0.7 || r.noise_scale > 1.4))
+    rep.warnings.push_back(fmt::format("the read-out noise is {:.2f} +- {:.2f} times the [filter] assumption "
+                                       "(probability_sigma {:g}, atom_number {:g}): revise it; the estimates use the measured noise",
+                                       r.noise_scale, r.noise_scale_sigma, sc.filter.assumed_noise.probability_sigma,
+                                       sc.filter.assumed_noise.atom_number));
   rep.has_truth = sc.truth.has_value();
   const auto last_v = r.value.empty() ? r.prior_value : r.value.back();
   const auto last_s = r.sigma.empty() ? r.prior_sigma : r.sigma.back();
@@ -130,7 +138,9 @@ CalibrationReport make_report(const CascadeResult& r, const MeasurementSet& m, c
   const SensorModel model(sc.sensor);
   const ModelParams<double> est = from_file_units(last_v);
   const double c_eff = model.contrast_scale(est) * half_contrast(model.shape(est)) * 2.0;
-  const double phase_noise = std::sqrt(measurement_variance(sc.noise, 0.5)) / std::max(0.5 * c_eff, 1e-6);
+  // The read-out noise the shots showed: the assumption times the estimated scale.
+  const double phase_noise =
+      r.noise_scale * std::sqrt(measurement_variance(sc.filter.assumed_noise, 0.5)) / std::max(0.5 * c_eff, 1e-6);
   // "Nominal" is the Rb-87 D2 k_eff (calibration.md 5.8: S(k_hat)/S(k_nom) = 1 + eps_k_hat),
   // not the scenario's prior, so a run that lands far from D2 shows it in the ratio.
   const double k_nom = k_nominal_k_eff_per_m;
@@ -212,7 +222,13 @@ std::string report_json(const CalibrationReport& rep) {
                           {"ambiguous", rep.ambiguous},
                           {"gated_fraction", static_cast<double>(rep.gated) / n},
                           {"ambiguous_fraction", static_cast<double>(rep.ambiguous) / n},
-                          {"max_phase_sigma_rad", rep.max_phase_sigma_rad}};
+                          {"max_phase_sigma_rad", rep.max_phase_sigma_rad},
+                          {"noise_scale", json{{"value", rep.noise_scale.value},
+                                               {"sigma", rep.noise_scale.sigma},
+                                               {"adaptive", rep.noise_adaptive},
+                                               {"assumed", json{{"probability_sigma", rep.assumed_noise.probability_sigma},
+                                                                {"atom_number", rep.assumed_noise.atom_number}}}}}};
+  if (!rep.warnings.empty()) j["warnings"] = rep.warnings;
   if (rep.final_nees) {
     j["consistency"]["final_nees"] = *rep.final_nees;
     j["consistency"]["final_nees_bounds_95"] = {rep.nees_bounds.first, rep.nees_bounds.second};

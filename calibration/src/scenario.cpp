@@ -279,9 +279,9 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
         else return ps.error(node, "filter", k, "must be \"schmidt\" or \"consider\"");
         continue;
       }
-      if (k == "gauss_markov") {
+      if (k == "gauss_markov" || k == "adaptive_noise") {
         if (!node.is_boolean()) return ps.error(node, "filter", k, "must be true or false");
-        sc.filter.gauss_markov = node.value<bool>().value_or(false);
+        (k == "gauss_markov" ? sc.filter.gauss_markov : sc.filter.adaptive_noise) = node.value<bool>().value_or(false);
         continue;
       }
       auto v = ps.number(node, "filter", k);
@@ -292,7 +292,18 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
         return {};
       };
       Result<void> r{};
-      if (k == "process_noise") r = set(sc.filter.process_noise, 0, 1);
+      if (k == "probability_sigma") {
+        if (!(*v >= 0 && *v < 0.5)) return ps.error(node, "filter", k, fmt::format("= {}: must be in [0, 0.5)", *v));
+        sc.filter.assumed_noise.probability_sigma = *v;
+      } else if (k == "atom_number") {
+        if (!(*v >= 0 && *v <= 1e12)) return ps.error(node, "filter", k, fmt::format("= {}: must be in [0, 1e12]", *v));
+        sc.filter.assumed_noise.atom_number = *v;
+      } else if (k == "laser_phase_sigma_rad") {
+        if (!(*v >= 0 && *v <= 1)) return ps.error(node, "filter", k, fmt::format("= {}: must be in [0, 1] rad", *v));
+        sc.filter.laser_phase_sigma_rad = *v;
+      } else if (k == "noise_prior_shots") r = set(sc.filter.noise_prior_shots, 0, 1e9);
+      else if (k == "max_noise_scale") r = set(sc.filter.max_noise_scale, 1, 1e3);
+      else if (k == "process_noise") r = set(sc.filter.process_noise, 0, 1);
       else if (k == "imu_step_s") r = set(sc.filter.imu_step_s, 0, 10);
       else if (k == "gate_nis") r = set(sc.filter.gate_nis, 1, 1e6);
       else if (k == "ambiguity_phase_sigma_rad") r = set(sc.filter.ambiguity_phase_sigma_rad, 0, 3.2);
@@ -301,11 +312,15 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
       else if (k == "plausible_band_nm") r = set(sc.filter.plausible_band_nm, 0, 1000);
       else
         return ps.error(node, "filter", k,
-                        "unknown key (coupling, process_noise, gauss_markov, imu_step_s, gate_nis, ambiguity_phase_sigma_rad, "
-                        "max_gated_fraction, plausible_eps_max, plausible_band_nm)");
+                        "unknown key (probability_sigma, atom_number, laser_phase_sigma_rad, adaptive_noise, "
+                        "noise_prior_shots, max_noise_scale, coupling, process_noise, gauss_markov, imu_step_s, gate_nis, "
+                        "ambiguity_phase_sigma_rad, max_gated_fraction, plausible_eps_max, plausible_band_nm)");
       if (!r) return tl::unexpected(r.error());
     }
   }
+  if (sc.filter.assumed_noise.probability_sigma <= 0 && sc.filter.assumed_noise.atom_number <= 0)
+    return fail(Errc::invalid_argument, fmt::format("{}: [filter] probability_sigma: must be positive when atom_number "
+                                                    "is 0 (a filter that assumes a noise-free read-out cannot weigh shots)", name));
   return sc;
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fmt/core.h>
 
 #include "ramanbench/calibration/cascade.hpp"
 #include "ramanbench/calibration/report.hpp"
@@ -39,17 +40,22 @@ Scenario scenario(const char* file) {
 }
 
 struct MonteCarlo {
-  int runs = 0, converged = 0, nis_inside = 0;
+  int runs = 0, converged = 0, nis_inside = 0, scale_within_25pct = 0;
+  std::vector<double> scales;
   std::array<int, 12> inside{};
   double nis_sum = 0;
   std::size_t nis_shots = 0;
 };
 
-MonteCarlo monte_carlo(const char* file, int runs, double seconds) {
+MonteCarlo monte_carlo(const char* file, int runs, double seconds, double noise_mismatch = 1.0) {
   const Trajectory& traj = drive(seconds);
   MonteCarlo mc;
   for (int run = 0; run < runs; ++run) {
     Scenario sc = scenario(file);
+    // The world's read-out noise is `noise_mismatch` times (in standard deviation) what the
+    // filter assumes; the filter is told nothing of it.
+    sc.noise.probability_sigma = sc.filter.assumed_noise.probability_sigma * noise_mismatch;
+    sc.noise.atom_number = sc.filter.assumed_noise.atom_number / (noise_mismatch * noise_mismatch);
     sc.noise.seed = static_cast<std::uint64_t>(100 + run);
     NormalSource draw(static_cast<std::uint64_t>(9000 + run));
     auto v = to_file_units(sc.nominal);
@@ -64,6 +70,8 @@ MonteCarlo monte_carlo(const char* file, int runs, double seconds) {
     ++mc.runs;
     if (r.status == CascadeStatus::converged) ++mc.converged;
     if (r.mean_nis >= r.nis_bounds.first && r.mean_nis <= r.nis_bounds.second) ++mc.nis_inside;
+    mc.scales.push_back(r.noise_scale);
+    if (std::abs(r.noise_scale - noise_mismatch) <= 0.25 * noise_mismatch) ++mc.scale_within_25pct;
     mc.nis_sum += r.mean_nis * static_cast<double>(r.updated + r.gated);
     mc.nis_shots += r.updated + r.gated;
     const auto tv = to_file_units(truth);
@@ -96,6 +104,31 @@ TEST(CascadeMonteCarlo, ButterflyOnDrive0708) {
 
 TEST(CascadeMonteCarlo, MachZehnderOnDrive0708) {
   expect_accurate(monte_carlo("mach_zehnder_drive0708.toml", 40, 300), "mach-zehnder");
+}
+
+// Noise the filter does not know (issue 17): the world's read-out noise a third of, equal to
+// and three times the assumption. The adaptive R finds it: k_eff and the bias within 3 sigma
+// in >= 95 % of 100 runs per case, and the estimated scale within 25 % of the true ratio.
+void expect_honest_under_mismatch(const char* file, const char* what) {
+  for (double mismatch : {1.0 / 3.0, 1.0, 3.0}) {
+    const MonteCarlo mc = monte_carlo(file, 100, 300, mismatch);
+    const std::string label = fmt::format("{} at {:.2f}x noise", what, mismatch);
+    for (std::size_t i : {std::size_t{0}, std::size_t{11}})
+      EXPECT_GE(mc.inside[i], 95) << label << ": " << k_parameter_names[i] << " within 3 sigma in " << mc.inside[i]
+                                  << " of " << mc.runs << " runs";
+    EXPECT_GE(mc.scale_within_25pct, 95) << label << ": noise scale within 25 % in " << mc.scale_within_25pct << " of " << mc.runs;
+    double mean = 0;
+    for (double v : mc.scales) mean += v / static_cast<double>(mc.scales.size());
+    ::testing::Test::RecordProperty(fmt::format("{}_mismatch_{:.2f}_mean_scale", what, mismatch), fmt::format("{:.4f}", mean));
+    ::testing::Test::RecordProperty(fmt::format("{}_mismatch_{:.2f}_keff_inside", what, mismatch), mc.inside[0]);
+    ::testing::Test::RecordProperty(fmt::format("{}_mismatch_{:.2f}_bias_inside", what, mismatch), mc.inside[11]);
+  }
+}
+
+TEST(CascadeMonteCarlo, ButterflyUnderNoiseMismatch) { expect_honest_under_mismatch("butterfly_drive0708.toml", "butterfly"); }
+
+TEST(CascadeMonteCarlo, MachZehnderUnderNoiseMismatch) {
+  expect_honest_under_mismatch("mach_zehnder_drive0708.toml", "mach-zehnder");
 }
 
 TEST(Cascade, ShippedScenarioConvergesNearTruth) {
@@ -157,7 +190,7 @@ TEST(Cascade, PaperLike1100nmIsFoundAndFlagged) {
   d2.nominal.k_eff_per_m = k_nominal_k_eff_per_m;
   d2.nominal_sigma.k_eff_per_m = 1e-5 * k_nominal_k_eff_per_m;
   const CascadeResult r2 = run_cascade(*m, d2);
-  EXPECT_NE(r2.status, CascadeStatus::converged);
+  EXPECT_NE(r2.status, CascadeStatus::converged) << "noise scale " << r2.noise_scale << " mean NIS " << r2.mean_nis << " gated " << r2.gated;
 }
 
 TEST(Cascade, CouplingModesAgreeOnKeff) {

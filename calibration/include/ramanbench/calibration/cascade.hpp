@@ -39,11 +39,17 @@ struct CascadeResult {
   std::size_t updated = 0, gated = 0, ambiguous = 0;
   double mean_nis = 0;                      // over the unambiguous shots (updated or gated)
   std::pair<double, double> nis_bounds{0, 0};  // 95 % two-sided bounds for that mean
+  // Actual over assumed read-out noise, as a ratio of standard deviations, with its sigma
+  // (noise_scale.hpp); 1 and 0 when the filter does not adapt its noise.
+  double noise_scale = 1, noise_scale_sigma = 0;
+  bool noise_adaptive = false;
   CascadeStatus status = CascadeStatus::not_converged;
   std::string reason;  // why it is not converged, one line
 };
 
-// Runs the cascade over a measurement set (which must match scenario.sensor).
+// Runs the cascade over a measurement set (which must match scenario.sensor). With
+// filter.adaptive_noise it runs twice: the first pass estimates the noise scale, the second
+// starts from it (docs/calibration.md, "Adaptive read-out noise").
 CascadeResult run_cascade(const MeasurementSet& m, const Scenario& scenario);
 
 }  // namespace ramanbench::calibration

@@ -78,7 +78,7 @@ Evaluation1 evaluate_ekf1(const SensorModel& model, const Vec1& x1, const ModelP
 Evaluation2 evaluate_ekf2(const SensorModel& model, const Vec1& x1, const Vec2& x2, const ShotInput& in);
 
 // Read-out noise variance of one shot at probability p (detection plus quantum projection).
-double measurement_variance(const NoiseConfig& noise, double p);
+double measurement_variance(const ReadoutNoise& noise, double p);
 
 // Builders of the two filters' propagation (diagonal: random walk or Gauss-Markov).
 struct Propagation1 {

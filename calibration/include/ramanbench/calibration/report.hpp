@@ -63,6 +63,12 @@ struct CalibrationReport {
   std::pair<double, double> nis_bounds{0, 0};
   std::size_t shots = 0, updated = 0, gated = 0, ambiguous = 0;
   double max_phase_sigma_rad = 0;
+  // Actual over assumed read-out noise (standard deviations), with its sigma, and the
+  // warning when it lies outside [0.7, 1.4]: the [filter] assumption should be revised.
+  Estimate noise_scale{1, 0};
+  bool noise_adaptive = false;
+  ReadoutNoise assumed_noise;
+  std::vector<std::string> warnings;
   bool has_truth = false;
   // With a truth: (x - x_true)^T P^-1 (x - x_true) over all 12 states at the end (joint P),
   // ~ chi2(12) for a consistent filter; its two-sided 95 % interval for one run.

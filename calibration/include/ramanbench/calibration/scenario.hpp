@@ -16,11 +16,19 @@
 
 namespace ramanbench::calibration {
 
+// What the world does ([noise]): the simulator draws from it. The filter never reads it; its
+// own assumption is FilterConfig's (below).
 struct NoiseConfig {
   double probability_sigma = 1e-3;  // detection noise on P
   double atom_number = 0;           // atoms detected per shot; 0 = no quantum projection noise
   double laser_phase_sigma_rad = 0; // Gauss-Markov laser-phase jitter about [truth] laser_phase_rad (tau 10 s)
   std::uint64_t seed = 1;
+};
+
+// The read-out noise of one shot: detection noise plus quantum projection noise.
+struct ReadoutNoise {
+  double probability_sigma = 1e-3;  // detection noise on P
+  double atom_number = 1e6;         // atoms detected per shot; 0 = no quantum projection noise
 };
 
 // How EKF1 and EKF2 account for each other (calibration.md 5.5, 5.10).
@@ -30,6 +38,18 @@ enum class Coupling {
 };
 
 struct FilterConfig {
+  // The filter's assumption about the read-out noise and the laser-phase jitter ([filter]
+  // probability_sigma, atom_number, laser_phase_sigma_rad). Defaults: the sensor description
+  // (docs/calibration.md, "Assumed and actual noise"), never [noise].
+  ReadoutNoise assumed_noise{};
+  double laser_phase_sigma_rad = 3e-3;
+  // The actual noise scale is estimated from the innovations (adaptive R); the prior is the
+  // assumption, worth this many shots.
+  bool adaptive_noise = true;
+  double noise_prior_shots = 5;
+  // Innovations this many times (standard deviation) the assumed noise are not noise but a
+  // model that does not fit (wrong priors, fringe slips): the run is reported diverged.
+  double max_noise_scale = 5;
   Coupling coupling = Coupling::schmidt;
   double process_noise = 1e-10;     // per AI cycle, in the state units u_i squared (calibration.md 5.4 reads 1e-6)
   bool gauss_markov = false;        // true: the table's tau_i; false: random walks (tau -> infinity)
