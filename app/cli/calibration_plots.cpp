@@ -57,7 +57,8 @@ core::Chart parameter_chart(const cal::CascadeResult& r, const cal::CalibrationR
   c.bands.push_back(band);
   c.series.push_back(est);
   if (p.truth) c.hlines.push_back({(*p.truth - ref) * scale, "truth", core::k_palette[1]});
-  if (p.converged_at_s) c.vlines.push_back({*p.converged_at_s, "converged", core::k_palette[6]});
+  if (p.converged_at_s) c.vlines.push_back({*p.converged_at_s, "settled", core::k_palette[6]});
+  if (p.reached_truth_at_s) c.vlines.push_back({*p.reached_truth_at_s, "reached truth", core::k_palette[1]});
   // Zoom on the end of the run: the first shots' prior band would flatten the rest.
   double lo = 1e300, hi = -1e300;
   for (std::size_t k = band.x.size() / 10; k < band.x.size(); ++k) {

@@ -103,7 +103,10 @@ CalibrationReport make_report(const CascadeResult& r, const MeasurementSet& m, c
     p.prior_sigma = r.prior_sigma[i];
     p.calibrated = p.prior_sigma > 0 && last_s[i] < 0.9 * p.prior_sigma;
     if (truth) p.truth = (*truth)[i];
-    if (p.calibrated) p.converged_at_s = convergence_time(r, i, p.truth);
+    // The estimates never depend on [truth] (docs/calibration.md): the settling time uses the
+    // estimates only; the time to reach the truth goes with the truth.
+    if (p.calibrated) p.converged_at_s = convergence_time(r, i, std::nullopt);
+    if (p.calibrated && p.truth) p.reached_truth_at_s = convergence_time(r, i, p.truth);
     rep.parameters.push_back(p);
   }
   if (sc.truth && !r.value.empty()) {
@@ -195,7 +198,8 @@ std::string report_json(const CalibrationReport& rep) {
     if (p.truth) {
       const double err = p.estimate.value - *p.truth;
       truth[p.name] = json{{"truth", *p.truth}, {"error", err},
-                           {"error_sigmas", p.estimate.sigma > 0 ? json(err / p.estimate.sigma) : json(nullptr)}};
+                           {"error_sigmas", p.estimate.sigma > 0 ? json(err / p.estimate.sigma) : json(nullptr)},
+                           {"reached_at_s", p.reached_truth_at_s ? json(*p.reached_truth_at_s) : json(nullptr)}};
     }
   }
   j["parameters"] = params;

@@ -74,3 +74,11 @@ calib_cli_test(missing_trajectory 2 MAX_LINES 1 STDERR "nonexistent"
                        --scenario ${_assets}/scenarios/butterfly_drive0708.toml --out ${_out}/x.csv)
 calib_cli_test(missing_option 2 MAX_LINES 1 STDERR "--out"
                COMMAND calibrate --measurements ${_traj} --scenario ${_assets}/scenarios/butterfly_drive0708.toml)
+# calibrate never reads [truth]: identical estimates with it present, changed and removed.
+if(RAMANBENCH_PYTHON3)
+  add_test(NAME calibration_cli.truth_invariance
+           COMMAND ${RAMANBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_truth_invariance.py $<TARGET_FILE:ramanbench>
+                   ${_out}/butterfly_drive0708.csv ${_assets}/scenarios/butterfly_drive0708.toml ${_out}/truth_invariance)
+  set_tests_properties(calibration_cli.truth_invariance PROPERTIES LABELS "calibration;calibration_cli"
+                       FIXTURES_REQUIRED m_butterfly_drive0708)
+endif()

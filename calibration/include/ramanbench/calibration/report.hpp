@@ -22,7 +22,11 @@ struct ParameterReport {
   Estimate estimate;
   double prior_value = 0, prior_sigma = 0;
   bool calibrated = false;                 // its sigma fell below 90 % of the prior's
-  std::optional<double> converged_at_s;    // since the first shot
+  // Since the first shot: when the estimate settled (within 2 sigma of its final value from
+  // then on), from the estimates alone; and, with a truth, when it reached the truth (within
+  // 2 sigma or 5 % of the prior's error from then on), which R.json lists under "truth".
+  std::optional<double> converged_at_s;
+  std::optional<double> reached_truth_at_s;
   std::optional<double> truth;
 };
 
