@@ -133,9 +133,11 @@ int run_demo(const std::string& out_arg) {
 
   fmt::print("\n4. Excitation sweep report\n");
   std::vector<core::sweep::SweepSpectrum> spectra;
+  const auto steps = core::batch::plan_steps(*plan);
   for (const auto& row : run->spectra) {
     auto s = core::sweep::load_sweep_spectrum(ro.out_dir / row.file, row.sample, row.repeat, row.power_at_sample_mw);
     if (!s) return report_error("demo", s.error().message);
+    if (row.step < steps.size()) s->simulated_sample = core::sweep::simulated_sample_of(core::batch::spectrometer_for(*plan, steps[row.step]));
     spectra.push_back(std::move(*s));
   }
   core::sweep::SweepOptions so;
@@ -143,7 +145,6 @@ int run_demo(const std::string& out_arg) {
   so.lambda_opt_sigma_nm = rep.lambda_opt_nm.sigma;
   // The wavelength the runner used for "calibrated" (it snaps lambda_opt to the laser's range on
   // its own copy of the plan), read from the spectra it took.
-  const auto steps = core::batch::plan_steps(*plan);
   for (const auto& row : run->spectra)
     if (row.step < steps.size() &&
         plan->samples[steps[row.step].sample].excitations[steps[row.step].excitation].calibrated)

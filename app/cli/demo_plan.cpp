@@ -23,7 +23,7 @@ std::string demo_plan_text(const std::string& laser_uri, const std::filesystem::
 #   ramanbench sim laser --modbus-tcp 127.0.0.1:PORT ...   then   ramanbench acquire --plan THIS --out DIR
 [plan]
 name = "demo-rb-sweep"
-description = "Rb film at 325, 735, 1100 nm and lambda_opt; three repeats each"
+description = "Rb film (the paper's bands, and physics only) at 325, 735, 1100 nm and lambda_opt; three repeats each"
 
 [instruments]
 laser = "{laser}"
@@ -65,6 +65,30 @@ excitation_nm = [325, 735, 1100, "calibrated"]
 # mW and second.
 power_mw = [0.5, 10, 150, 10]
 repeats = 3
+
+# The same film by physics alone (nu^4 scattering and the detectors' quantum efficiency; its
+# two bands at every excitation, none of the paper's long-wavelength bands), on units of its own,
+# so the report gives the paper's claim a verdict on both models.
+[[sample]]
+name = "rb-film-physics"
+excitation_nm = [325, 735, 1100, "calibrated"]
+power_mw = [0.5, 10, 150, 10]
+repeats = 3
+
+[[sample.spectrometers]]
+uri = "sim:usb2000plus?sample=rb-film-physics&range_nm=326:362"
+min_excitation_nm = 300
+max_excitation_nm = 400
+
+[[sample.spectrometers]]
+uri = "sim:usb2000plus?sample=rb-film-physics&range_nm=738:930"
+min_excitation_nm = 700
+max_excitation_nm = 800
+
+[[sample.spectrometers]]
+uri = "sim:usb2000plus?sample=rb-film-physics&range_nm=1105:1400&detector=ingaas"
+min_excitation_nm = 1000
+max_excitation_nm = 1100
 
 [processing.despike]
 threshold = 6

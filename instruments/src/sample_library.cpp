@@ -37,18 +37,39 @@ SampleModel rb_film() {
           15, 0.6};
 }
 
+// The same film by physics alone: its two bands at every excitation, so any difference between
+// excitations comes from the nu^4 scattering law and the detector's quantum efficiency, none
+// from bands the paper reports at one wavelength.
+SampleModel rb_film_physics() {
+  return {"rb-film-physics", {{1250, 1.0, 30}, {1300, 0.3, 30}}, 15, 0.6};
+}
+
 }  // namespace
+
+std::string describe_inputs(const SampleModel& m) {
+  std::string out;
+  for (const auto& b : m.bands) {
+    if (!out.empty()) out += ", ";
+    out += std::to_string(static_cast<int>(std::lround(b.shift_cm1)));
+    out += b.min_excitation_nm > 0 ? " cm-1 (from " + std::to_string(static_cast<int>(std::lround(b.min_excitation_nm))) + " nm only)"
+                                   : " cm-1 (every excitation)";
+  }
+  return out;
+}
 
 std::optional<SampleModel> find_sample(std::string_view name) {
   if (name == "polystyrene" || name == "ps") return polystyrene();
   if (name == "cyclohexane") return cyclohexane();
   if (name == "silicon" || name == "si") return silicon();
   if (name == "rb-film" || name == "rb") return rb_film();
+  if (name == "rb-film-physics") return rb_film_physics();
   if (name == "none" || name == "dark") return SampleModel{"none", {}, 0, 0};
   return std::nullopt;
 }
 
-std::vector<std::string> sample_names() { return {"polystyrene", "cyclohexane", "silicon", "rb-film", "none"}; }
+std::vector<std::string> sample_names() {
+  return {"polystyrene", "cyclohexane", "silicon", "rb-film", "rb-film-physics", "none"};
+}
 
 double silicon_qe(double nm) {
   if (nm < 200 || nm > 1100) return 0;

@@ -58,7 +58,7 @@ std::vector<SweepSpectrum> sweep(std::mt19937_64& rng) {
   for (int r = 0; r < 4; ++r) {
     v.push_back(make(325, r, {{1250, 100, 30}}, 50, 1000, 20, rng));
     v.push_back(make(735, r, {{1250, 104, 30}, {1300, 30, 30}}, 100, 500, 20, rng));
-    v.push_back(make(1100, r, {{1250, 130, 30}, {1300, 40, 30}, {1600, 60, 40}}, 200, 1000, 20, rng));
+    v.push_back(make(1100, r, {{1250, 122, 30}, {1300, 40, 30}, {1600, 60, 40}}, 200, 1000, 20, rng));
   }
   return v;
 }
@@ -90,19 +90,20 @@ TEST(SweepReport, RecoversBandsHeightsAndTheClaim) {
   EXPECT_NEAR(r.rows[0].bands[0].snr, 250, 1.5);
   EXPECT_FALSE(r.rows[0].bands[1].detected);  // 1300 absent at 325 nm
   EXPECT_TRUE(r.rows[2].bands[2].detected);
-  EXPECT_EQ(r.best_excitation_nm, 1100);  // 130 x 200 mW x 1 s / 20 = SNR 1300
+  EXPECT_EQ(r.best_excitation_nm, 1100);  // 122 x 200 mW x 1 s / 20 = SNR 1220
   ASSERT_TRUE(r.claim.evaluated) << r.claim.why_not;
   EXPECT_NEAR(r.claim.band_cm1, 1250, 2);
-  EXPECT_NEAR(r.claim.gain_vs_325_percent, 30, 1.0);
-  EXPECT_NEAR(r.claim.gain_vs_735_percent, 100 * (130.0 / 104 - 1), 1.0);
-  EXPECT_TRUE(r.claim.supported);
+  EXPECT_NEAR(r.claim.gain_vs_325_percent, 22, 1.0);
+  EXPECT_NEAR(r.claim.gain_vs_735_percent, 100 * (122.0 / 104 - 1), 1.0);
+  EXPECT_EQ(r.claim.verdict, Verdict::supported);  // +22 % and +17 %, each within ~1 %
   EXPECT_GT(r.claim.uncertainty_percent, 0);
   EXPECT_LT(r.claim.uncertainty_percent, 2);
 
   const std::string table = format_sweep_table(r);
   EXPECT_NE(table.find("<- best SNR"), std::string::npos);
   EXPECT_NE(table.find("780.2412"), std::string::npos);
-  EXPECT_NE(table.find("supported"), std::string::npos);
+  EXPECT_NE(table.find("(95 % ["), std::string::npos);
+  EXPECT_NE(table.find("): supported. Supported means"), std::string::npos) << table;
 }
 
 TEST(SweepReport, ClaimNotSupportedWhenLongExcitationIsWeaker) {
@@ -119,8 +120,41 @@ TEST(SweepReport, ClaimNotSupportedWhenLongExcitationIsWeaker) {
   ASSERT_TRUE(c.evaluated);
   EXPECT_NEAR(c.gain_vs_325_percent, -5, 1);
   EXPECT_NEAR(c.gain_vs_735_percent, 100 * (95.0 / 90 - 1), 1);
-  EXPECT_FALSE(c.supported);
+  EXPECT_EQ(c.verdict, Verdict::contradicted);  // -5 % and +6 %: both intervals exclude 20 %
   EXPECT_EQ(res->front().best_excitation_nm, 325);
+}
+
+// The three verdicts at their edges: 95 % = +- 1.96 sigma, supported inside [10, 30] %,
+// contradicted when 20 % lies outside.
+TEST(SweepReport, VerdictsFollowTheIntervals) {
+  EXPECT_EQ(claim_verdict(20, 1), Verdict::supported);
+  EXPECT_EQ(claim_verdict(20, 5.1), Verdict::supported);      // [10.0, 30.0]
+  EXPECT_EQ(claim_verdict(20, 5.2), Verdict::inconclusive);   // [9.8, 30.2]: holds 20, not inside
+  EXPECT_EQ(claim_verdict(26, 3.5), Verdict::inconclusive);   // [19.1, 32.9]
+  EXPECT_EQ(claim_verdict(28, 2), Verdict::contradicted);     // [24.1, 31.9]: excludes 20
+  EXPECT_EQ(claim_verdict(35, 2), Verdict::contradicted);     // more than claimed: not "~20 %"
+  EXPECT_EQ(claim_verdict(5, 3), Verdict::contradicted);      // [-0.9, 10.9]
+  EXPECT_EQ(claim_verdict(5, 8), Verdict::inconclusive);      // [-10.7, 20.7]
+  EXPECT_EQ(claim_verdict(20, std::nan("")), Verdict::inconclusive);
+  EXPECT_EQ(to_string(Verdict::contradicted), "contradicted");
+}
+
+TEST(SweepReport, ANoisyComparisonIsInconclusive) {
+  std::mt19937_64 rng(11);
+  std::vector<SweepSpectrum> v;
+  const double rates[3][2] = {{100, 80}, {120, 100}, {110, 130}};  // repeats far apart
+  for (int r = 0; r < 2; ++r) {
+    v.push_back(make(325, r, {{1250, rates[0][r], 30}}, 100, 1000, 10, rng));
+    v.push_back(make(735, r, {{1250, rates[1][r], 30}}, 100, 1000, 10, rng));
+    v.push_back(make(1100, r, {{1250, rates[2][r], 30}}, 100, 1000, 10, rng));
+  }
+  auto res = analyse_sweep(v, {});
+  ASSERT_TRUE(res) << res.error().message;
+  const ClaimCheck& c = res->front().claim;
+  ASSERT_TRUE(c.evaluated);
+  EXPECT_GT(c.uncertainty_percent, 10);
+  EXPECT_EQ(c.verdict, Verdict::inconclusive) << c.gain_vs_325_percent << " +- " << c.sigma_vs_325_percent << ", "
+                                              << c.gain_vs_735_percent << " +- " << c.sigma_vs_735_percent;
 }
 
 TEST(SweepReport, BandOutsideADetectorIsNotDetectedThere) {

@@ -208,15 +208,9 @@ Result<AcquisitionSettings> read_acquisition(const ConfigTable& t) {
   return a;
 }
 
-Result<Instruments> read_instruments(const ConfigTable& t, const std::string& file) {
-  if (auto ok = t.allow_only({"laser", "spectrometer", "spectrometers", "power_meter"}); !ok) return tl::unexpected(ok.error());
-  Instruments in;
-  auto laser = t.required_string("laser");
-  if (!laser) return tl::unexpected(laser.error());
-  in.laser_uri = *laser;
-  auto meter = t.string_or("power_meter", "");
-  if (!meter) return tl::unexpected(meter.error());
-  in.power_meter_uri = *meter;
+// [[...spectrometers]]: one unit per excitation range (instruments, or one sample's own).
+Result<std::vector<SpectrometerChoice>> read_spectrometer_ranges(const ConfigTable& t, const std::string& file) {
+  std::vector<SpectrometerChoice> out;
   auto ranges = t.table_array("spectrometers");
   if (!ranges) return tl::unexpected(ranges.error());
   for (const auto& r : *ranges) {
@@ -233,8 +227,23 @@ Result<Instruments> read_instruments(const ConfigTable& t, const std::string& fi
     c.min_excitation_nm = *lo;
     c.max_excitation_nm = *hi;
     c.where = location(r, "uri", file);
-    in.spectrometers.push_back(std::move(c));
+    out.push_back(std::move(c));
   }
+  return out;
+}
+
+Result<Instruments> read_instruments(const ConfigTable& t, const std::string& file) {
+  if (auto ok = t.allow_only({"laser", "spectrometer", "spectrometers", "power_meter"}); !ok) return tl::unexpected(ok.error());
+  Instruments in;
+  auto laser = t.required_string("laser");
+  if (!laser) return tl::unexpected(laser.error());
+  in.laser_uri = *laser;
+  auto meter = t.string_or("power_meter", "");
+  if (!meter) return tl::unexpected(meter.error());
+  in.power_meter_uri = *meter;
+  auto ranges = read_spectrometer_ranges(t, file);
+  if (!ranges) return tl::unexpected(ranges.error());
+  in.spectrometers = std::move(*ranges);
   auto single = t.string("spectrometer");
   if (!single) return tl::unexpected(single.error());
   if (*single) {
@@ -270,6 +279,8 @@ const std::string& spectrometer_for(const Plan& plan, const Step& step) {
   const auto& s = plan.samples[step.sample];
   if (!s.spectrometer_uri.empty()) return s.spectrometer_uri;
   const double ex = s.excitations[step.excitation].wavelength_nm;
+  for (const auto& c : s.spectrometers)
+    if (ex >= c.min_excitation_nm && ex <= c.max_excitation_nm) return c.uri;
   for (const auto& c : plan.instruments.spectrometers)
     if (ex >= c.min_excitation_nm && ex <= c.max_excitation_nm) return c.uri;
   return plan.instruments.spectrometers.back().uri;
@@ -350,7 +361,7 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
   std::size_t total = 0;
   for (std::size_t i = 0; i < samples->size(); ++i) {
     const auto& t = (*samples)[i];
-    if (auto ok = t.allow_only({"name", "spectrometer", "excitation_nm", "power_mw", "target_power_at_sample_mw",
+    if (auto ok = t.allow_only({"name", "spectrometer", "spectrometers", "excitation_nm", "power_mw", "target_power_at_sample_mw",
                                 "repeats", "integration_ms", "accumulations", "series_frames", "series_format"});
         !ok)
       return tl::unexpected(ok.error());
@@ -366,6 +377,9 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
     auto spectro = t.string_or("spectrometer", "");
     if (!spectro) return tl::unexpected(spectro.error());
     s.spectrometer_uri = *spectro;
+    auto own_ranges = read_spectrometer_ranges(t, source_name);
+    if (!own_ranges) return tl::unexpected(own_ranges.error());
+    s.spectrometers = std::move(*own_ranges);
     const toml::node* ex_node = nullptr;
     if (raw_samples && i < raw_samples->size())
       if (const auto* tt = (*raw_samples)[i].as_table()) ex_node = tt->get("excitation_nm");

@@ -131,12 +131,38 @@ ClaimCheck check_claim(const SweepResult& r, const std::vector<std::vector<doubl
   const double u1100 = rel(r1100, v1100);
   const double u325 = 100 * (v1100 / v325) * std::hypot(u1100, rel(r325, v325));
   const double u735 = 100 * (v1100 / v735) * std::hypot(u1100, rel(r735, v735));
+  c.sigma_vs_325_percent = u325;
+  c.sigma_vs_735_percent = u735;
   c.uncertainty_percent = std::max(u325, u735);
-  c.supported = c.gain_vs_325_percent + 2 * u325 >= 20 && c.gain_vs_735_percent + 2 * u735 >= 20;
+  c.verdict_vs_325 = claim_verdict(c.gain_vs_325_percent, u325);
+  c.verdict_vs_735 = claim_verdict(c.gain_vs_735_percent, u735);
+  if (c.verdict_vs_325 == Verdict::contradicted || c.verdict_vs_735 == Verdict::contradicted)
+    c.verdict = Verdict::contradicted;
+  else if (c.verdict_vs_325 == Verdict::supported && c.verdict_vs_735 == Verdict::supported)
+    c.verdict = Verdict::supported;
+  else
+    c.verdict = Verdict::inconclusive;
   return c;
 }
 
 }  // namespace
+
+std::string_view to_string(Verdict v) {
+  switch (v) {
+    case Verdict::supported: return "supported";
+    case Verdict::contradicted: return "contradicted";
+    case Verdict::inconclusive: return "inconclusive";
+  }
+  return "inconclusive";
+}
+
+Verdict claim_verdict(double gain_percent, double sigma_percent) {
+  const double lo = gain_percent - 1.96 * sigma_percent, hi = gain_percent + 1.96 * sigma_percent;
+  if (!(sigma_percent >= 0) || !std::isfinite(lo) || !std::isfinite(hi)) return Verdict::inconclusive;
+  if (lo >= 10 && hi <= 30) return Verdict::supported;
+  if (lo > 20 || hi < 20) return Verdict::contradicted;
+  return Verdict::inconclusive;
+}
 
 Result<std::vector<SweepResult>> analyse_sweep(std::span<const SweepSpectrum> spectra, const SweepOptions& o) {
   if (!(o.band_tolerance_cm1 > 0)) return fail(Errc::invalid_argument, "sweep: band tolerance must be > 0 cm-1");
@@ -152,6 +178,10 @@ Result<std::vector<SweepResult>> analyse_sweep(std::span<const SweepSpectrum> sp
       if (s.sample == name) mine.push_back(&s);
     SweepResult r;
     r.sample = name;
+    for (const auto* s : mine)
+      if (!s->simulated_sample.empty() &&
+          std::find(r.simulated_samples.begin(), r.simulated_samples.end(), s->simulated_sample) == r.simulated_samples.end())
+        r.simulated_samples.push_back(s->simulated_sample);
     r.lambda_opt_nm = o.lambda_opt_nm;
     r.lambda_opt_sigma_nm = o.lambda_opt_sigma_nm;
     r.lambda_opt_used_nm = o.lambda_opt_used_nm;

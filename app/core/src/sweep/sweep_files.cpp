@@ -7,6 +7,7 @@
 
 #include "ramanbench/core/chart.hpp"
 #include "ramanbench/core/sweep/sweep_report.hpp"
+#include "ramanbench/instruments/sample_library.hpp"
 #include "ramanbench/spectra/atomic_file.hpp"
 
 namespace ramanbench::core::sweep {
@@ -123,13 +124,39 @@ std::vector<Chart> charts_of(const SweepResult& r, std::span<const SweepSpectrum
   return out;
 }
 
+// What a simulated sample put in: its model's bands. A band the model adds only at long
+// excitation (the paper's Rb film) is an input of the simulation, so an advantage of that
+// excitation which rests on it is not a finding.
+std::string inputs_text(const SweepResult& r) {
+  std::string out;
+  for (const auto& name : r.simulated_samples) {
+    const auto model = instruments::find_sample(name);
+    if (!model) continue;
+    bool paper_bands = false;
+    for (const auto& b : model->bands) paper_bands = paper_bands || b.min_excitation_nm > 0;
+    out += fmt::format("\nSimulated sample '{}' (inputs of the simulation, not findings): bands {}. {}\n", name,
+                       instruments::describe_inputs(*model),
+                       paper_bands ? "The bands that appear only at long excitation are taken from the paper: any advantage "
+                                     "of long excitation that rests on them was put in, not measured. The claim above uses "
+                                     "a band seen at every excitation."
+                                   : "Every band appears at every excitation: differences between excitations come from "
+                                     "the nu^4 scattering law and the detectors' quantum efficiency alone.");
+  }
+  return out;
+}
+
 std::string claim_text(const ClaimCheck& c) {
   if (!c.evaluated) return fmt::format("Paper's claim (1100 nm gives ~20 % more Raman intensity than 325 or 735 nm): "
                                        "not evaluated, {}.", c.why_not);
+  const auto interval = [](double g, double s) { return fmt::format("[{:+.1f}, {:+.1f}] %", g - 1.96 * s, g + 1.96 * s); };
   return fmt::format("Paper's claim (1100 nm gives ~20 % more Raman intensity than 325 or 735 nm), measured on the "
-                     "{:.0f} cm-1 band per mW s: {:+.1f} % against 325 nm, {:+.1f} % against 735 nm (1 sigma {:.2g} %): {}.",
-                     c.band_cm1, c.gain_vs_325_percent, c.gain_vs_735_percent, c.uncertainty_percent,
-                     c.supported ? "supported" : "not supported by this measurement");
+                     "{:.0f} cm-1 band per mW s: {:+.1f} % against 325 nm (95 % {}, {}), {:+.1f} % against 735 nm "
+                     "(95 % {}, {}): {}. Supported means every 95 % interval lies inside 20 +- 10 %; contradicted, "
+                     "that one excludes 20 %; inconclusive, neither.",
+                     c.band_cm1, c.gain_vs_325_percent, interval(c.gain_vs_325_percent, c.sigma_vs_325_percent),
+                     to_string(c.verdict_vs_325), c.gain_vs_735_percent,
+                     interval(c.gain_vs_735_percent, c.sigma_vs_735_percent), to_string(c.verdict_vs_735),
+                     to_string(c.verdict));
 }
 
 }  // namespace
@@ -151,6 +178,7 @@ std::string format_sweep_table(const SweepResult& r) {
                        r.lambda_opt_sigma_nm ? fmt::format(" +- {:.2g}", *r.lambda_opt_sigma_nm) : "",
                        r.lambda_opt_used_nm ? fmt::format(", used {:.3f} nm", *r.lambda_opt_used_nm) : "");
   out += "  " + claim_text(r.claim) + "\n";
+  if (const std::string inputs = inputs_text(r); !inputs.empty()) out += "  " + inputs.substr(1);
   return out;
 }
 
@@ -191,6 +219,7 @@ Result<std::vector<fs::path>> write_sweep_report(const fs::path& dir, std::span<
                         r.lambda_opt_used_nm ? fmt::format(" (run at {:.3f} nm)", *r.lambda_opt_used_nm) : "",
                         r.best_excitation_nm);
     md += "\n" + claim_text(r.claim) + "\n";
+    md += inputs_text(r);
   }
   const fs::path mdp = dir / "sweep_report.md";
   if (auto w = write_file_atomic(mdp, md); !w) return tl::unexpected(w.error());

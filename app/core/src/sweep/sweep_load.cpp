@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ramanbench/core/sweep/sweep_report.hpp"
+#include "ramanbench/instruments/device_uri.hpp"
 
 namespace ramanbench::core::sweep {
 namespace {
@@ -95,6 +96,12 @@ Result<double> json_number(const nlohmann::json& j, const char* section, const c
 }
 
 }  // namespace
+
+std::string simulated_sample_of(std::string_view spectrometer_uri) {
+  auto uri = instruments::parse_device_uri(spectrometer_uri);
+  if (!uri || uri->scheme != "sim") return {};
+  return uri->param("sample").value_or("");
+}
 
 Result<SweepSpectrum> load_sweep_spectrum(const fs::path& stem, std::string sample, int repeat,
                                           std::optional<double> power_mw) {

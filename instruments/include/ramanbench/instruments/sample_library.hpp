@@ -30,8 +30,11 @@ struct SampleModel {
   double fluorescence_strength = 0; // relative to raman_strength, at 532 nm excitation
 };
 
-// polystyrene, cyclohexane, silicon, rb-film (also "rb"), none.
+// polystyrene, cyclohexane, silicon, rb-film (also "rb"; the paper's bands, some only at long
+// excitation), rb-film-physics (its two bands everywhere: nu^4 and detector QE only), none.
 std::optional<SampleModel> find_sample(std::string_view name);
+// The model's bands as a report states them: "1250 cm-1 (every excitation), 700 cm-1 (from 900 nm only)".
+std::string describe_inputs(const SampleModel& m);
 std::vector<std::string> sample_names();
 
 // Silicon CCDs see 200-1100 nm; InGaAs arrays (NIRQuest-class units behind 1064 nm lasers)

@@ -73,6 +73,8 @@ struct Excitation {
 struct Sample {
   std::string name;              // file-name safe: [A-Za-z0-9._-]+
   std::string spectrometer_uri;  // optional override of the instruments' choice (e.g. ?sample=)
+  std::vector<SpectrometerChoice> spectrometers;  // [[sample.spectrometers]]: its own units by range, before the instruments'
+
   std::vector<Excitation> excitations;
   double power_mw = 0;           // the first excitation's power (power_mw may be one per excitation)
   std::optional<double> target_power_at_sample_mw;  // regulate with the power meter hook

@@ -28,6 +28,7 @@ struct SweepSpectrum {
   std::vector<double> peak_snr;           // one per peak
   double integration_ms = 0;
   double power_mw = 0;                    // laser power (at the sample when measured)
+  std::string simulated_sample;           // the simulator's sample model, when a sim: unit took it
 };
 
 struct SweepOptions {
@@ -58,6 +59,12 @@ struct ExcitationRow {
   int detected_bands = 0;
 };
 
+// What a measurement says about the paper's "~20 % more at 1100 nm": supported when the 95 %
+// interval of each gain lies inside 20 +- 10 %, contradicted when an interval excludes 20 %,
+// inconclusive otherwise (the measurement cannot tell).
+enum class Verdict { supported, contradicted, inconclusive };
+std::string_view to_string(Verdict v);
+
 // The paper's claim, measured on a band seen at every excitation.
 struct ClaimCheck {
   bool evaluated = false;
@@ -65,9 +72,14 @@ struct ClaimCheck {
   double band_cm1 = 0;             // the common band used
   double gain_vs_325_percent = 0;  // rate at 1100 nm over rate at 325 nm, minus 1
   double gain_vs_735_percent = 0;
-  double uncertainty_percent = 0;  // from the repeat spread (1 sigma, largest of the two)
-  bool supported = false;          // both gains >= 20 % within their uncertainty
+  double sigma_vs_325_percent = 0, sigma_vs_735_percent = 0;  // 1 sigma, from the repeat spread
+  double uncertainty_percent = 0;  // the larger of the two sigmas
+  Verdict verdict_vs_325 = Verdict::inconclusive, verdict_vs_735 = Verdict::inconclusive;
+  Verdict verdict = Verdict::inconclusive;  // contradicted if either is, supported if both are
 };
+
+// The verdict on one gain with its 1 sigma (95 %: +- 1.96 sigma).
+Verdict claim_verdict(double gain_percent, double sigma_percent);
 
 struct SweepResult {
   std::string sample;
@@ -76,6 +88,7 @@ struct SweepResult {
   double best_excitation_nm = 0;    // highest best_snr
   std::optional<double> lambda_opt_nm, lambda_opt_sigma_nm, lambda_opt_used_nm;
   ClaimCheck claim;
+  std::vector<std::string> simulated_samples;  // the sample models behind its spectra (sim: units)
 };
 
 // One result per sample, samples in order of first appearance. Errors name the bad spectrum.
@@ -102,5 +115,9 @@ namespace ramanbench::core::sweep {
 // sample). Errors name the file and line.
 Result<SweepSpectrum> load_sweep_spectrum(const std::filesystem::path& stem, std::string sample, int repeat,
                                           std::optional<double> power_mw = std::nullopt);
+
+// The sample model of a spectrometer URI that is a simulated unit (sim:...?sample=NAME); empty
+// for a real unit.
+std::string simulated_sample_of(std::string_view spectrometer_uri);
 
 }  // namespace ramanbench::core::sweep
