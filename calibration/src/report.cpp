@@ -109,6 +109,17 @@ CalibrationReport make_report(const CascadeResult& r, const MeasurementSet& m, c
     if (p.calibrated && p.truth) p.reached_truth_at_s = convergence_time(r, i, p.truth);
     rep.parameters.push_back(p);
   }
+  {
+    // Correlations with the bias (EKF1 state 2) from the joint covariance, unit-free.
+    Eigen::Matrix<double, 12, 12> P;
+    P << r.P1, r.P12, r.P12.transpose(), r.P2;
+    const int b = 2;
+    for (int s = 0; s < 12; ++s) {
+      const int param = s < 3 ? k_ekf1_param[static_cast<std::size_t>(s)] : k_ekf2_param[static_cast<std::size_t>(s - 3)];
+      const double d = P(s, s) * P(b, b);
+      if (d > 0 && std::isfinite(d)) rep.parameters[static_cast<std::size_t>(param)].correlation_with_bias = P(s, b) / std::sqrt(d);
+    }
+  }
   if (sc.truth && !r.value.empty()) {
     const auto [t1, t2] = normalised_states(*sc.truth);
     Eigen::Matrix<double, 12, 1> e;
@@ -194,6 +205,7 @@ std::string report_json(const CalibrationReport& rep) {
     e["prior"] = json{{"value", p.prior_value}, {"sigma", p.prior_sigma}};
     e["calibrated"] = p.calibrated;
     e["converged_at_s"] = p.converged_at_s ? json(*p.converged_at_s) : json(nullptr);
+    e["correlation_with_bias"] = p.correlation_with_bias;
     params[p.name] = e;
     if (p.truth) {
       const double err = p.estimate.value - *p.truth;

@@ -47,7 +47,7 @@ struct MonteCarlo {
   std::size_t nis_shots = 0;
 };
 
-MonteCarlo monte_carlo(const char* file, int runs, double seconds, double noise_mismatch = 1.0) {
+MonteCarlo monte_carlo(const char* file, int runs, double seconds, double noise_mismatch = 1.0, bool draw_phase = false) {
   const Trajectory& traj = drive(seconds);
   MonteCarlo mc;
   for (int run = 0; run < runs; ++run) {
@@ -62,7 +62,8 @@ MonteCarlo monte_carlo(const char* file, int runs, double seconds, double noise_
     const auto s = to_file_units(sc.nominal_sigma);
     for (std::size_t i = 0; i < v.size(); ++i) v[i] += s[i] * draw.next();
     ModelParams<double> truth = from_file_units(v);
-    truth.laser_phase_rad = sc.nominal.laser_phase_rad;  // phi_L's mean is pinned; its jitter is simulated
+    // Unless drawn, phi_L's mean is the nominal one; its jitter is simulated either way.
+    if (!draw_phase) truth.laser_phase_rad = sc.nominal.laser_phase_rad;
     sc.truth = truth;
     auto m = simulate_measurements(traj, sc);
     EXPECT_TRUE(m);
@@ -129,6 +130,22 @@ TEST(CascadeMonteCarlo, ButterflyUnderNoiseMismatch) { expect_honest_under_misma
 
 TEST(CascadeMonteCarlo, MachZehnderUnderNoiseMismatch) {
   expect_honest_under_mismatch("mach_zehnder_drive0708.toml", "mach-zehnder");
+}
+
+// A true laser phase that is not the nominal one, drawn within its prior, on top of the jitter
+// (issue 17, item 2): the bias and k_eff stay within 3 sigma in >= 95 % of 100 runs, so the
+// bias/phase separation holds on this drive; the final phase/bias correlation is recorded.
+// The phi_L state is the instantaneous phase (mean plus jitter), so its own coverage against
+// the constant mean is lower (the last jitter is not in its sigma) and is recorded, not asserted.
+TEST(CascadeMonteCarlo, UnknownLaserPhaseKeepsTheBiasApart) {
+  for (const char* file : {"butterfly_drive0708.toml", "mach_zehnder_drive0708.toml"}) {
+    const MonteCarlo mc = monte_carlo(file, 100, 300, 1.0, true);
+    EXPECT_GE(mc.inside[0], 95) << file << ": k_eff within 3 sigma in " << mc.inside[0] << " of " << mc.runs;
+    EXPECT_GE(mc.inside[11], 95) << file << ": bias within 3 sigma in " << mc.inside[11] << " of " << mc.runs;
+    ::testing::Test::RecordProperty(fmt::format("{}_bias_inside", file), mc.inside[11]);
+    ::testing::Test::RecordProperty(fmt::format("{}_keff_inside", file), mc.inside[0]);
+    ::testing::Test::RecordProperty(fmt::format("{}_phase_mean_inside", file), mc.inside[4]);
+  }
 }
 
 TEST(Cascade, ShippedScenarioConvergesNearTruth) {

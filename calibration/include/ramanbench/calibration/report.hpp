@@ -27,6 +27,9 @@ struct ParameterReport {
   // 2 sigma or 5 % of the prior's error from then on), which R.json lists under "truth".
   std::optional<double> converged_at_s;
   std::optional<double> reached_truth_at_s;
+  // Its correlation with the rate bias in the final joint covariance: near +-1, the data cannot
+  // tell the two apart (a constant laser phase and a bias give the same phase on a steady run).
+  double correlation_with_bias = 0;
   std::optional<double> truth;
 };
 
