@@ -1,6 +1,10 @@
-// `ramanbench simulate-ai --trajectory T.csv --scenario S.toml --out M.csv`: the SIL
-// generator — AI shots from a trajectory and a scenario's true parameters.
+// `ramanbench simulate-ai --trajectory T.csv --scenario S.toml --out M.csv [--reference REF.csv]`:
+// the SIL generator — AI shots from a trajectory and a scenario's true parameters. With
+// --reference the atoms move with T (the truth) while the shots carry REF's rates and forces
+// (an INS solution or the raw gyro), as a real sensor's would.
 #include <fmt/core.h>
+
+#include <cstdio>
 #include <memory>
 #include <optional>
 
@@ -12,7 +16,7 @@ namespace ramanbench::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string trajectory, scenario, out;
+  std::string trajectory, scenario, out, reference, reference_noise;
   std::optional<std::uint64_t> seed;
 };
 
@@ -24,12 +28,32 @@ int run_simulate(const SimulateArgs& a) {
   if (a.seed) sc->noise.seed = *a.seed;
   auto traj = cal::read_trajectory_csv(a.trajectory);
   if (!traj) return report_error("simulate-ai", traj.error().message);
-  auto m = cal::simulate_measurements(*traj, *sc);
-  if (!m) return report_error("simulate-ai", m.error().message);
+  std::optional<cal::Trajectory> ref;
+  if (!a.reference.empty()) {
+    auto r = cal::read_trajectory_csv(a.reference);
+    if (!r) return report_error("simulate-ai", r.error().message);
+    ref = std::move(*r);
+  }
+  if (!a.reference_noise.empty()) {
+    // ARW:WALK, a gyro's errors added to the reference (or to the trajectory as its reference).
+    double arw = 0, walk = 0;
+    char tail = 0;
+    if (std::sscanf(a.reference_noise.c_str(), "%lf:%lf%c", &arw, &walk, &tail) != 2 || !(arw >= 0 && arw <= 1) ||
+        !(walk >= 0 && walk <= 1))
+      return report_error("simulate-ai", fmt::format("--reference-noise '{}': expected ARW:WALK, angle random walk in "
+                                                     "rad/sqrt(s) and bias walk in rad/s/sqrt(s), each in [0, 1]",
+                                                     a.reference_noise));
+    ref = cal::with_gyro_errors(ref ? *ref : *traj, arw, walk, sc->noise.seed + 1);
+  }
+  auto m = cal::simulate_measurements(*traj, *sc, ref ? &*ref : nullptr);
+  if (!m) return report_error("simulate-ai", fmt::format("{}{}", ref ? a.reference + ": " : "", m.error().message));
   if (auto w = write_file_atomic(a.out, cal::format_measurements_csv(*m)); !w)
     return report_error("simulate-ai", w.error().message);
-  fmt::print("{}: {} shots ({}, T = {} s, one every {} s, seed {}) from {} -> {}\n", a.scenario, m->shots.size(),
+  fmt::print("{}: {} shots ({}, T = {} s, one every {} s, seed {}) from {}{} -> {}\n", a.scenario, m->shots.size(),
              cal::to_string(sc->sensor.geometry), sc->sensor.T_s, sc->sensor.cycle_s, sc->noise.seed, a.trajectory,
+             ref ? fmt::format(" (reference {}{})", a.reference.empty() ? "itself" : a.reference,
+                               a.reference_noise.empty() ? "" : " with gyro errors " + a.reference_noise)
+                 : "",
              a.out);
   return 0;
 }
@@ -48,6 +72,13 @@ void add_simulate_ai_command(CLI::App& root, CommandRun& run) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Measurement CSV to write (atomically)")->required();
   cmd->add_option("--seed", args->seed, "Override the scenario's [noise] seed");
+  cmd->add_option("--reference", args->reference,
+                  "Reference trajectory the shots record (INS solution or raw gyro); the atoms still move with "
+                  "--trajectory. Default: the trajectory itself (a perfect reference)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--reference-noise", args->reference_noise,
+                  "ARW:WALK: add a gyro's errors to the reference (angle random walk rad/sqrt(s), bias walk "
+                  "rad/s/sqrt(s)), seeded from the scenario's seed; model them in [filter] reference_*");
   cmd->callback([args, &run] { run = [args] { return run_simulate(*args); }; });
 }
 

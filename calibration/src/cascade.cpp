@@ -114,18 +114,25 @@ CascadeResult run_pass(const MeasurementSet& m, const Scenario& sc, double s0) {
     }
     const double R0 = measurement_variance(fc.assumed_noise, e2.probability);
     const double s_used = fc.adaptive_noise ? noise.scale() : 1.0;
-    const double R = s_used * R0;
+    // The reference rate's white error enters like a bias of one shot: through dP/db and
+    // dphi/db (EKF1's bias column, in SI), known, never rescaled.
+    const double sigma_ref = fc.reference_rate_sigma_rad_s / k_ekf1_units[2];
+    const double R_ref = (e1.H[2] * sigma_ref) * (e1.H[2] * sigma_ref);
+    const double phase_ref = e1.H_phase[2] * sigma_ref;
+    const double R = s_used * R0 + R_ref;
     ShotRecord rec;
     rec.t_s = in.t_s;
     rec.innovation = shot.probability - e2.probability;
     const double hph = e1.H.dot(U1) + e2.H.dot(U2);
     rec.variance = hph + R;
     rec.nis = rec.innovation * rec.innovation / rec.variance;
-    rec.phase_sigma_rad = std::sqrt(e1.H_phase.dot(ekf1.P() * e1.H_phase) + e2.H_phase.dot(ekf2.P() * e2.H_phase));
+    rec.phase_sigma_rad = std::sqrt(e1.H_phase.dot(ekf1.P() * e1.H_phase) + e2.H_phase.dot(ekf2.P() * e2.H_phase) +
+                                    phase_ref * phase_ref);
     const double gate = fc.adaptive_noise ? adaptive_nis_gate(fc.gate_nis, noise.effective_shots()) : fc.gate_nis;
     // Every unambiguous shot informs the noise scale, gated or not, so that a noise larger
     // than assumed cannot shut out the shots that show it.
-    if (fc.adaptive_noise && rec.phase_sigma_rad <= fc.ambiguity_phase_sigma_rad) noise.add(rec.innovation, hph, R0, s_used);
+    if (fc.adaptive_noise && rec.phase_sigma_rad <= fc.ambiguity_phase_sigma_rad)
+      noise.add(rec.innovation, hph + R_ref, R0, s_used);
 
     // 3. Use the shot only when its fringe is unambiguous and its innovation plausible.
     if (rec.phase_sigma_rad > fc.ambiguity_phase_sigma_rad) {
@@ -161,6 +168,13 @@ CascadeResult run_pass(const MeasurementSet& m, const Scenario& sc, double s0) {
     r.shots.push_back(rec);
     r.value.push_back(file_values(ekf1.x(), ekf2.x()));
     r.sigma.push_back(file_sigmas(ekf1.P(), ekf2.P()));
+    // The bias state is the AI's bias relative to the reference, whose own bias has walked
+    // since the first shot; the AI's bias itself is uncertain by that walk too.
+    if (fc.reference_bias_walk_rad_s_per_sqrt_s > 0) {
+      double& sb = r.sigma.back()[11];
+      const double drift = fc.reference_bias_walk_rad_s_per_sqrt_s;
+      sb = std::sqrt(sb * sb + drift * drift * (in.t_s - m.shots.front().input.t_s));
+    }
 
     if (!ekf1.healthy() || !ekf2.healthy()) {
       r.status = CascadeStatus::diverged;
@@ -191,8 +205,9 @@ CascadeResult run_pass(const MeasurementSet& m, const Scenario& sc, double s0) {
   if (ambiguous_fraction > fc.max_gated_fraction) {
     r.status = CascadeStatus::fringe_ambiguity;
     r.reason = fmt::format("{} of {} shots had a predicted phase sigma above {:.3g} rad (fringe ambiguous); the priors "
-                           "are too wide for the rates of this trajectory", r.ambiguous, r.shots.size(),
-                           fc.ambiguity_phase_sigma_rad);
+                           "{} too wide for the rates of this trajectory", r.ambiguous, r.shots.size(),
+                           fc.ambiguity_phase_sigma_rad,
+                           fc.reference_rate_sigma_rad_s > 0 ? "or the reference rate's error are" : "are");
   } else if (gated_fraction > fc.max_gated_fraction) {
     r.status = CascadeStatus::diverged;
     r.reason = fmt::format("{} of {} shots rejected by the innovation gate (more than {:.1f} %): the model or the "

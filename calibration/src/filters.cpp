@@ -86,6 +86,9 @@ Propagation1 ekf1_propagation(const FilterConfig& f, double dt, double cycle_s) 
   // Q = process_noise per AI cycle in u_i^2, spread over the propagation steps.
   out.qd = Vec1::Constant(f.process_noise * frac);
   out.qd[0] *= 1e-6;  // the cloud position offset is a fixed property of the launcher
+  // The reference's bias walks; the AI bias state (relative to the reference) walks with it.
+  const double walk = f.reference_bias_walk_rad_s_per_sqrt_s / k_ekf1_units[2];
+  out.qd[2] += walk * walk * dt;
   return out;
 }
 

@@ -303,6 +303,11 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
         sc.filter.laser_phase_sigma_rad = *v;
       } else if (k == "noise_prior_shots") r = set(sc.filter.noise_prior_shots, 0, 1e9);
       else if (k == "max_noise_scale") r = set(sc.filter.max_noise_scale, 1, 1e3);
+      else if (k == "reference_rate_sigma_rad_s" || k == "reference_bias_walk_rad_s_per_sqrt_s") {
+        if (!(*v >= 0 && *v <= 1)) return ps.error(node, "filter", k, fmt::format("= {}: must be in [0, 1]", *v));
+        (k == "reference_rate_sigma_rad_s" ? sc.filter.reference_rate_sigma_rad_s
+                                           : sc.filter.reference_bias_walk_rad_s_per_sqrt_s) = *v;
+      }
       else if (k == "process_noise") r = set(sc.filter.process_noise, 0, 1);
       else if (k == "imu_step_s") r = set(sc.filter.imu_step_s, 0, 10);
       else if (k == "gate_nis") r = set(sc.filter.gate_nis, 1, 1e6);
@@ -313,7 +318,7 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
       else
         return ps.error(node, "filter", k,
                         "unknown key (probability_sigma, atom_number, laser_phase_sigma_rad, adaptive_noise, "
-                        "noise_prior_shots, max_noise_scale, coupling, process_noise, gauss_markov, imu_step_s, gate_nis, "
+                        "noise_prior_shots, max_noise_scale, reference_rate_sigma_rad_s, reference_bias_walk_rad_s_per_sqrt_s, coupling, process_noise, gauss_markov, imu_step_s, gate_nis, "
                         "ambiguity_phase_sigma_rad, max_gated_fraction, plausible_eps_max, plausible_band_nm)");
       if (!r) return tl::unexpected(r.error());
     }

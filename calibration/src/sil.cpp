@@ -90,7 +90,7 @@ double commanded_phase(const SensorModel& model, const ModelParams<double>& nomi
   return wrapped;
 }
 
-Result<MeasurementSet> simulate_measurements(const Trajectory& traj, const Scenario& sc) {
+Result<MeasurementSet> simulate_measurements(const Trajectory& traj, const Scenario& sc, const Trajectory* reference) {
   if (!sc.truth)
     return fail(Errc::invalid_argument, fmt::format("{}: [truth] is needed to simulate measurements", sc.name));
   if (traj.size() < 2) return fail(Errc::invalid_argument, "trajectory: fewer than 2 samples");
@@ -101,7 +101,17 @@ Result<MeasurementSet> simulate_measurements(const Trajectory& traj, const Scena
   m.T_s = sc.sensor.T_s;
   m.cycle_s = sc.sensor.cycle_s;
   NormalSource noise(sc.noise.seed);
-  const double t_first = traj.t_s.front(), t_last = traj.t_s.back();
+  // With a reference, the shots span the time both cover.
+  double t_first = traj.t_s.front(), t_last = traj.t_s.back();
+  if (reference) {
+    if (reference->size() < 2) return fail(Errc::invalid_argument, "reference: fewer than 2 samples");
+    t_first = std::max(t_first, reference->t_s.front());
+    t_last = std::min(t_last, reference->t_s.back());
+    if (!(t_last > t_first))
+      return fail(Errc::invalid_argument, fmt::format("reference: covers {:.3f} ... {:.3f} s, which does not overlap the "
+                                                      "trajectory's {:.3f} ... {:.3f} s", reference->t_s.front(),
+                                                      reference->t_s.back(), traj.t_s.front(), traj.t_s.back()));
+  }
   // Laser-phase jitter: first-order Gauss-Markov (tau 10 s) about the true offset, the
   // process EKF2 assumes for phi_L; it starts from its stationary distribution.
   const double phase_tau_s = 10.0;
@@ -112,11 +122,13 @@ Result<MeasurementSet> simulate_measurements(const Trajectory& traj, const Scena
     const double t0 = t_first + static_cast<double>(k) * sc.sensor.cycle_s;
     if (t0 + dur > t_last) break;
     Shot s;
-    s.input = shot_input_at(traj, sc.sensor, t0);
+    ShotInput world = shot_input_at(traj, sc.sensor, t0);
+    s.input = reference ? shot_input_at(*reference, sc.sensor, t0) : world;
     s.input.commanded_phase_rad = commanded_phase(model, sc.nominal, s.input, k);
+    world.commanded_phase_rad = s.input.commanded_phase_rad;
     if (k > 0) jitter = phase_phi * jitter + sc.noise.laser_phase_sigma_rad * std::sqrt(1 - phase_phi * phase_phi) * noise.next();
     truth.laser_phase_rad = sc.truth->laser_phase_rad + jitter;
-    const double p = model.probability(truth, s.input);
+    const double p = model.probability(truth, world);
     double var = sc.noise.probability_sigma * sc.noise.probability_sigma;
     if (sc.noise.atom_number > 0) var += std::clamp(p * (1 - p), 0.0, 0.25) / sc.noise.atom_number;
     s.probability = std::clamp(p + std::sqrt(var) * noise.next(), 0.0, 1.0);
@@ -126,6 +138,20 @@ Result<MeasurementSet> simulate_measurements(const Trajectory& traj, const Scena
     return fail(Errc::invalid_argument, fmt::format("trajectory: {} s is shorter than one sequence of {} s",
                                                     t_last - t_first, dur));
   return m;
+}
+
+Trajectory with_gyro_errors(const Trajectory& traj, double arw, double walk, std::uint64_t seed) {
+  Trajectory r = traj;
+  NormalSource n(seed);
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const double dt = i > 0 ? r.t_s[i] - r.t_s[i - 1] : (r.size() > 1 ? r.t_s[1] - r.t_s[0] : 1.0);
+    for (int a = 0; a < 3; ++a) {
+      if (i > 0) bias[a] += walk * std::sqrt(dt) * n.next();
+      r.omega_rad_s[i][a] += bias[a] + arw / std::sqrt(dt) * n.next();
+    }
+  }
+  return r;
 }
 
 }  // namespace ramanbench::calibration

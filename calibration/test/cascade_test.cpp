@@ -148,6 +148,53 @@ TEST(CascadeMonteCarlo, UnknownLaserPhaseKeepsTheBiasApart) {
   }
 }
 
+// A reference that is not the truth (issue 17, item 3): the shots carry the truth's rates plus
+// a gyro's errors, angle random walk 3e-7 rad/sqrt(s) (~1e-6 rad/s per 0.1 s butterfly shot,
+// twice the AI's own rate noise) and a bias random walk of 1e-7 rad/s/sqrt(s). With the error
+// modelled in [filter], k_eff and the bias stay within 3 sigma in >= 95 % of 100 runs; without
+// it the coverage is recorded (61 and 50 when written).
+TEST(CascadeMonteCarlo, ImperfectReferenceIsModelled) {
+  const Trajectory& traj = drive(300);
+  const double arw = 3e-7, walk = 1e-7;
+  for (bool modelled : {true, false}) {
+    int keff_in = 0, bias_in = 0, runs = 0;
+    double sigma_sum = 0;
+    for (int run = 0; run < 100; ++run) {
+      Scenario sc = scenario("butterfly_drive0708.toml");
+      sc.noise.seed = static_cast<std::uint64_t>(300 + run);
+      NormalSource draw(static_cast<std::uint64_t>(7000 + run));
+      auto v = to_file_units(sc.nominal);
+      const auto s = to_file_units(sc.nominal_sigma);
+      for (std::size_t i = 0; i < v.size(); ++i) v[i] += s[i] * draw.next();
+      ModelParams<double> truth = from_file_units(v);
+      truth.laser_phase_rad = sc.nominal.laser_phase_rad;
+      sc.truth = truth;
+      const Trajectory ref = with_gyro_errors(traj, arw, walk, static_cast<std::uint64_t>(5000 + run));
+      if (modelled) {
+        // Per shot: the white error averaged over the 0.1 s sequence.
+        sc.filter.reference_rate_sigma_rad_s = arw / std::sqrt(0.1);
+        sc.filter.reference_bias_walk_rad_s_per_sqrt_s = walk;
+      }
+      auto m = simulate_measurements(traj, sc, &ref);
+      ASSERT_TRUE(m);
+      const CascadeResult r = run_cascade(*m, sc);
+      ++runs;
+      const auto tv = to_file_units(truth);
+      if (r.status != CascadeStatus::diverged && std::abs(r.value.back()[0] - tv[0]) <= 3 * r.sigma.back()[0]) ++keff_in;
+      if (r.status != CascadeStatus::diverged && std::abs(r.value.back()[11] - tv[11]) <= 3 * r.sigma.back()[11]) ++bias_in;
+      sigma_sum += r.sigma.back()[11];
+    }
+    const std::string what = modelled ? "modelled" : "unmodelled";
+    ::testing::Test::RecordProperty(what + "_keff_inside", keff_in);
+    ::testing::Test::RecordProperty(what + "_bias_inside", bias_in);
+    ::testing::Test::RecordProperty(what + "_mean_bias_sigma", fmt::format("{:.3g}", sigma_sum / runs));
+    if (modelled) {
+      EXPECT_GE(keff_in, 95) << "k_eff within 3 sigma in " << keff_in << " of " << runs;
+      EXPECT_GE(bias_in, 95) << "bias within 3 sigma in " << bias_in << " of " << runs;
+    }
+  }
+}
+
 TEST(Cascade, ShippedScenarioConvergesNearTruth) {
   const Scenario sc = scenario("butterfly_drive0708.toml");
   auto m = simulate_measurements(drive(300), sc);

@@ -104,3 +104,45 @@ TEST(Sil, NormalSourceMoments) {
   EXPECT_NEAR(s / count, 0.0, 0.01);
   EXPECT_NEAR(s2 / count, 1.0, 0.01);
 }
+
+// --reference: the shots record the reference's rates while the atoms follow the trajectory;
+// a reference equal to the trajectory changes nothing.
+TEST(Sil, ShotsCarryTheReferenceWhileTheAtomsFollowTheTruth) {
+  const auto traj = wiggle(30);
+  const Scenario sc = scenario();
+  auto plain = simulate_measurements(traj, sc);
+  auto same = simulate_measurements(traj, sc, &traj);
+  ASSERT_TRUE(plain && same);
+  EXPECT_EQ(format_measurements_csv(*plain), format_measurements_csv(*same));
+  Trajectory off = traj;
+  for (auto& w : off.omega_rad_s) w += Eigen::Vector3d(0, 1e-6, 0);  // along the sensing axis (body y)
+  auto shifted = simulate_measurements(traj, sc, &off);
+  ASSERT_TRUE(shifted);
+  ASSERT_EQ(shifted->shots.size(), plain->shots.size());
+  for (std::size_t k = 0; k < plain->shots.size(); ++k)
+    EXPECT_NEAR(shifted->shots[k].input.omega_ref_rad_s - plain->shots[k].input.omega_ref_rad_s, 1e-6, 1e-12) << k;
+  // The probabilities differ: the world is the same, but the bench commands its phase from
+  // the reference it believes.
+  EXPECT_NE(shifted->shots[5].probability, plain->shots[5].probability);
+  // A reference that misses the trajectory's time is an error naming it.
+  Trajectory late = traj;
+  for (auto& t : late.t_s) t += 1000;
+  auto none = simulate_measurements(traj, sc, &late);
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().message.find("reference: covers"), std::string::npos) << none.error().message;
+}
+
+// A gyro of given quality: white noise of the stated ARW and a bias walk, seeded.
+TEST(Sil, GyroErrorsHaveTheStatedSize) {
+  const auto traj = wiggle(400);
+  const Trajectory noisy = with_gyro_errors(traj, 1e-4, 0, 3);
+  double sum2 = 0;
+  for (std::size_t i = 0; i < traj.size(); ++i) sum2 += std::pow(noisy.omega_rad_s[i][0] - traj.omega_rad_s[i][0], 2);
+  const double sigma = std::sqrt(sum2 / static_cast<double>(traj.size()));
+  EXPECT_NEAR(sigma, 1e-4 / std::sqrt(0.01), 0.03 * 1e-3);  // ARW / sqrt(dt), 40 001 samples
+  const Trajectory walked = with_gyro_errors(traj, 0, 1e-6, 3);
+  const double end = walked.omega_rad_s.back()[1] - traj.omega_rad_s.back()[1];
+  EXPECT_LT(std::abs(end), 5 * 1e-6 * std::sqrt(400.0));
+  EXPECT_GT(std::abs(end), 0.0);
+  EXPECT_EQ(with_gyro_errors(traj, 1e-4, 1e-6, 3).omega_rad_s[100], with_gyro_errors(traj, 1e-4, 1e-6, 3).omega_rad_s[100]);
+}

@@ -88,6 +88,16 @@ if(EXISTS ${_imu})
     set_tests_properties(ins_cli.orientation_${_s} PROPERTIES LABELS cli TIMEOUT 300 FIXTURES_REQUIRED orient_cal_${_s})
   endforeach()
   set(_bfly ${_assets}/scenarios/butterfly_drive0708.toml)
+  # The reference from the INS (issue 17): the atoms move with the INS solution while the shots
+  # carry the car's raw gyro. Its bias (~1e-3 rad/s against the INS's estimate) is 500 times
+  # the AI's bias prior, so the engine must refuse, not estimate.
+  ins_cli_test(ref_raw_sim 0 REQUIRES orient_traj SETUP ref_raw_sim
+               COMMAND simulate-ai --trajectory ${_out}/orient_traj.csv --reference ${_assets}/trajectories/drive0708_0-300s.csv
+                       --scenario ${_bfly} --out ${_out}/ref_raw_shots.csv
+               STDOUT "shots .*reference .*drive0708_0-300s.csv")
+  ins_cli_test(ref_raw_cal 1 REQUIRES ref_raw_sim
+               COMMAND calibrate --measurements ${_out}/ref_raw_shots.csv --scenario ${_bfly} --out ${_out}/ref_raw.json
+               MAX_LINES 1 STDERR "ref_raw_shots.csv: (diverged|fringe_ambiguity): no usable estimate")
   # Bad input: keys missing from R.json, not JSON, a result of another sensor.
   file(WRITE ${_out}/r_missing.json "{\"geometry\": \"butterfly\", \"eps_k\": {\"value\": 1e-6, \"sigma\": 1e-6}}\n")
   file(WRITE ${_out}/r_broken.json "{\"geometry\": \"butterfly\", \n")
@@ -130,6 +140,20 @@ if(EXISTS ${_nav})
            COMMAND ${CMAKE_COMMAND} "-DCMD=${_cmd}" -DRESULT=${_out}/d2.json -DSERIES=${_out}/orient_d2.csv
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_orientation.cmake)
   set_tests_properties(ins_cli.orientation_d2 PROPERTIES LABELS cli TIMEOUT 300 FIXTURES_REQUIRED d2_cal)
+  # A navigation-grade gyro as the reference along dataset 2's truth, its errors modelled in
+  # the scenario: calibrated; the reference noise refuses bad text.
+  set(_navgrade ${_assets}/scenarios/butterfly_drive0708_navgrade_reference.toml)
+  ins_cli_test(d2_navgrade_sim 0 REQUIRES d2_traj SETUP d2_navgrade_sim
+               COMMAND simulate-ai --trajectory ${_out}/d2_traj.csv --scenario ${_navgrade} --reference-noise 5.8e-7:1e-8
+                       --out ${_out}/d2_navgrade_shots.csv
+               STDOUT "reference itself with gyro errors 5.8e-7:1e-8")
+  ins_cli_test(d2_navgrade_cal 0 REQUIRES d2_navgrade_sim
+               COMMAND calibrate --measurements ${_out}/d2_navgrade_shots.csv --scenario ${_navgrade} --out ${_out}/d2_navgrade.json
+               STDOUT "status converged")
+  ins_cli_test(reference_noise_bad 1 REQUIRES d2_traj
+               COMMAND simulate-ai --trajectory ${_out}/d2_traj.csv --scenario ${_navgrade} --reference-noise 5.8e-7
+                       --out ${_out}/never.csv
+               MAX_LINES 1 STDERR "--reference-noise '5.8e-7': expected ARW:WALK")
   ins_cli_test(truth_excludes_imu 2 COMMAND ins --truth ${_nav} --imu ${_imu} --out ${_out}/x.csv
                MAX_LINES 1 STDERR "--imu excludes --truth")
 endif()

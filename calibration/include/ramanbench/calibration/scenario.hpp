@@ -50,6 +50,11 @@ struct FilterConfig {
   // Innovations this many times (standard deviation) the assumed noise are not noise but a
   // model that does not fit (wrong priors, fringe slips): the run is reported diverged.
   double max_noise_scale = 5;
+  // Errors of the reference rate the shots carry (docs/calibration.md, "The reference from the
+  // INS"); 0 = a perfect reference. White: per shot, the gyro's angle random walk over one
+  // sequence (ARW / sqrt(duration)); walk: its bias, which the AI bias state absorbs.
+  double reference_rate_sigma_rad_s = 0;
+  double reference_bias_walk_rad_s_per_sqrt_s = 0;
   Coupling coupling = Coupling::schmidt;
   double process_noise = 1e-10;     // per AI cycle, in the state units u_i squared (calibration.md 5.4 reads 1e-6)
   bool gauss_markov = false;        // true: the table's tau_i; false: random walks (tau -> infinity)
