@@ -5,6 +5,9 @@
 // integrated with the nominal parameters and with the ones `calibrate` wrote to R.json, and
 // both angles are compared with the reference: the integrated reference rate (the
 // simulator's truth) and, when the trajectory carries roll/pitch/yaw, the reference attitude.
+// With --runs N it also simulates the shots themselves N times (projection, detection and
+// laser-phase noise), recovers each shot's rate with both parameter sets and reports the
+// improvement as mean +- sigma over the seeds (docs/calibration.md, "Orientation from shots").
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -20,6 +23,7 @@
 #include "ramanbench/calibration/constants.hpp"
 #include "ramanbench/calibration/earth_model.hpp"
 #include "ramanbench/calibration/orientation_eval.hpp"
+#include "ramanbench/calibration/orientation_shots.hpp"
 #include "ramanbench/calibration/scenario.hpp"
 #include "ramanbench/calibration/trajectory.hpp"
 #include "ramanbench/spectra/atomic_file.hpp"
@@ -34,11 +38,13 @@ constexpr double k_paper_improvement_pct = 35.0;  // the paper's orientation-acc
 
 struct OrientationArgs {
   std::string trajectory, scenario, result, plots, out;
+  int runs = 0;  // shot-noise Monte Carlo seeds; 0: none
 };
 
 // The parameters `calibrate` estimated, with the priors it used (to tell whose result it is).
 struct CalibratedAxis {
   ins::AiAxisParams params;
+  std::array<double, 12> all_values{};  // every parameter's estimate, file units (k_parameter_names)
   double eps_sigma = 0, bias_sigma_rad_s = 0;
   std::string geometry;
   double prior_k_eff_per_m = 0, prior_bias_rad_s = 0;
@@ -92,6 +98,11 @@ Result<CalibratedAxis> read_result_json(const std::string& path) {
   a.prior_bias_rad_s = *pb;
   a.geometry = j["geometry"].get<std::string>();
   a.converged = j.value("converged", false);
+  for (std::size_t i = 0; i < cal::k_parameter_names.size(); ++i) {
+    auto v = json_number(j, {"parameters", std::string(cal::k_parameter_names[i]).c_str(), "value"}, path);
+    if (!v) return tl::unexpected(v.error());
+    a.all_values[i] = *v;
+  }
   return a;
 }
 
@@ -276,6 +287,16 @@ int run_orientation(const OrientationArgs& a) {
     fmt::print("vs reference attitude: not available ({} has no roll/pitch/yaw with lat, h, v_n, v_e, v_d)\n",
                a.trajectory);
 
+  if (a.runs > 0) {
+    auto mc = cal::shot_orientation_monte_carlo(tr, *sc, cal::from_file_units(res->all_values), a.runs);
+    if (!mc) return report_error(cmd, fmt::format("{}: {}", a.trajectory, mc.error().message));
+    fmt::print("from simulated shots ({} runs, seeds {} ... {}; every shot's rate recovered from its measured P): RMS "
+               "uncalibrated {:.4f} mrad, calibrated {:.4f} mrad; improvement {:.1f} +- {:.1f} % (paper: {:.0f} %)\n",
+               a.runs, sc->noise.seed, sc->noise.seed + static_cast<std::uint64_t>(a.runs) - 1,
+               1e3 * mc->mean_rms_uncalibrated_rad, 1e3 * mc->mean_rms_calibrated_rad, mc->mean_improvement_pct,
+               mc->sd_improvement_pct, k_paper_improvement_pct);
+  }
+
   if (!a.out.empty()) {
     if (auto w = write_file_atomic(a.out, series_csv(*vs_truth, rate_ref, rate_ai, vs_att ? &*vs_att : nullptr)); !w)
       return report_error(cmd, w.error().message);
@@ -323,6 +344,10 @@ void add_orientation_command(CLI::App& root, CommandRun& run) {
   cmd->add_option("--out", args->out,
                   "CSV of the series: t, omega_ref, omega_ai, theta_ref, theta_uncalibrated, theta_calibrated "
                   "[, theta_attitude] (s, rad/s, rad)");
+  cmd->add_option("--runs", args->runs,
+                  "Also simulate the shots N times (shot noise, seeds from the scenario's) and report the "
+                  "improvement as mean +- sigma")
+      ->check(CLI::Range(1, 100000));
   cmd->callback([args, &run] { run = [args] { return run_orientation(*args); }; });
 }
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "ramanbench/calibration/cascade.hpp"
+#include "ramanbench/calibration/orientation_shots.hpp"
 #include "ramanbench/calibration/sil.hpp"
 #include "ramanbench/test_support.hpp"
 
@@ -104,5 +105,19 @@ void BM_CascadeDrive300s(benchmark::State& state) {
   state.counters["shots"] = static_cast<double>(m.shots.size());
 }
 BENCHMARK(BM_CascadeDrive300s)->Unit(benchmark::kMillisecond);
+
+// The paper's orientation evaluation from shots: 100 Monte Carlo seeds of 600 shots each on
+// the 300 s drive, every shot's rate recovered twice (calibrated and nominal parameters).
+void BM_Orientation100Runs(benchmark::State& state) {
+  const Scenario& sc = butterfly();
+  static const Trajectory traj = *read_trajectory_csv(k_assets / "trajectories/drive0708_0-300s.csv");
+  const ModelParams<double> calibrated = *sc.truth;
+  for (auto _ : state) {
+    auto mc = shot_orientation_monte_carlo(traj, sc, calibrated, 100);
+    benchmark::DoNotOptimize(mc);
+  }
+  state.counters["shots"] = 100.0 * 600;
+}
+BENCHMARK(BM_Orientation100Runs)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

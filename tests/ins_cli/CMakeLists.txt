@@ -119,6 +119,15 @@ if(EXISTS ${_imu})
                COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly} --result ${_out}/r_other_prior.json
                MAX_LINES 1 STDERR "r_other_prior.json: prior k_eff_per_m 16105000 but .*butterfly_drive0708.toml \\[nominal\\] has 16105607.7")
   ins_cli_test(orientation_help 0 COMMAND orientation --help STDOUT "--result")
+  # The same evaluation from simulated shots, over seeds (issue 17): mean +- sigma.
+  ins_cli_test(orientation_runs_drive 0 REQUIRES orient_cal_butterfly_drive0708
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly}
+                       --result ${_out}/butterfly_drive0708.json --runs 10
+               STDOUT "from simulated shots \\(10 runs, seeds 7 \\.\\.\\. 16;[^\n]*improvement -?[0-9.]+ \\+- [0-9.]+ % \\(paper: 35 %\\)")
+  ins_cli_test(orientation_runs_zero 2 REQUIRES orient_cal_butterfly_drive0708
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly}
+                       --result ${_out}/butterfly_drive0708.json --runs 0
+               MAX_LINES 1 STDERR "--runs")
 endif()
 
 # The same chain on KF-GINS dataset 2's truth attitude (no IMU file ships; the trajectory is
@@ -154,6 +163,9 @@ if(EXISTS ${_nav})
                COMMAND simulate-ai --trajectory ${_out}/d2_traj.csv --scenario ${_navgrade} --reference-noise 5.8e-7
                        --out ${_out}/never.csv
                MAX_LINES 1 STDERR "--reference-noise '5.8e-7': expected ARW:WALK")
+  ins_cli_test(orientation_runs_d2 0 REQUIRES d2_cal
+               COMMAND orientation --trajectory ${_nav} --scenario ${_bfly} --result ${_out}/d2.json --runs 10
+               STDOUT "from simulated shots \\(10 runs[^\n]*improvement -?[0-9.]+ \\+- [0-9.]+ %")
   ins_cli_test(truth_excludes_imu 2 COMMAND ins --truth ${_nav} --imu ${_imu} --out ${_out}/x.csv
                MAX_LINES 1 STDERR "--imu excludes --truth")
 endif()
