@@ -44,7 +44,9 @@ struct OrientationArgs {
 // The parameters `calibrate` estimated, with the priors it used (to tell whose result it is).
 struct CalibratedAxis {
   ins::AiAxisParams params;
-  std::array<double, 12> all_values{};  // every parameter's estimate, file units (k_parameter_names)
+  // Every parameter's estimate, file units (k_parameter_names), for --runs; else why not.
+  std::optional<std::array<double, 12>> all_values;
+  std::string all_values_missing;
   double eps_sigma = 0, bias_sigma_rad_s = 0;
   std::string geometry;
   double prior_k_eff_per_m = 0, prior_bias_rad_s = 0;
@@ -98,11 +100,16 @@ Result<CalibratedAxis> read_result_json(const std::string& path) {
   a.prior_bias_rad_s = *pb;
   a.geometry = j["geometry"].get<std::string>();
   a.converged = j.value("converged", false);
+  std::array<double, 12> values{};
   for (std::size_t i = 0; i < cal::k_parameter_names.size(); ++i) {
     auto v = json_number(j, {"parameters", std::string(cal::k_parameter_names[i]).c_str(), "value"}, path);
-    if (!v) return tl::unexpected(v.error());
-    a.all_values[i] = *v;
+    if (!v) {
+      a.all_values_missing = v.error().message;
+      return a;
+    }
+    values[i] = *v;
   }
+  a.all_values = values;
   return a;
 }
 
@@ -288,7 +295,8 @@ int run_orientation(const OrientationArgs& a) {
                a.trajectory);
 
   if (a.runs > 0) {
-    auto mc = cal::shot_orientation_monte_carlo(tr, *sc, cal::from_file_units(res->all_values), a.runs);
+    if (!res->all_values) return report_error(cmd, res->all_values_missing + " (--runs needs every parameter's estimate)");
+    auto mc = cal::shot_orientation_monte_carlo(tr, *sc, cal::from_file_units(*res->all_values), a.runs);
     if (!mc) return report_error(cmd, fmt::format("{}: {}", a.trajectory, mc.error().message));
     fmt::print("from simulated shots ({} runs, seeds {} ... {}; every shot's rate recovered from its measured P): RMS "
                "uncalibrated {:.4f} mrad, calibrated {:.4f} mrad; improvement {:.1f} +- {:.1f} % (paper: {:.0f} %)\n",

@@ -124,6 +124,13 @@ if(EXISTS ${_imu})
                COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly}
                        --result ${_out}/butterfly_drive0708.json --runs 10
                STDOUT "from simulated shots \\(10 runs, seeds 7 \\.\\.\\. 16;[^\n]*improvement -?[0-9.]+ \\+- [0-9.]+ % \\(paper: 35 %\\)")
+  file(WRITE ${_out}/r_no_values.json "{\"geometry\": \"butterfly\", \"eps_k\": {\"value\": 1e-6, \"sigma\": 1e-7}, "
+             "\"bias_rad_s\": {\"value\": 1e-6, \"sigma\": 1e-7}, \"parameters\": {\"k_eff_per_m\": {\"prior\": "
+             "{\"value\": 16105607.7}}, \"bias_rad_s\": {\"prior\": {\"value\": 0.0}}}}\n")
+  ins_cli_test(orientation_runs_needs_values 1 REQUIRES orient_traj
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly} --result ${_out}/r_no_values.json
+                       --runs 2
+               MAX_LINES 1 STDERR "r_no_values.json: missing key 'parameters.k_eff_per_m.value' \\(--runs needs every parameter's estimate\\)")
   ins_cli_test(orientation_runs_zero 2 REQUIRES orient_cal_butterfly_drive0708
                COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly}
                        --result ${_out}/butterfly_drive0708.json --runs 0
