@@ -39,6 +39,17 @@ Scenario scenario(const char* file) {
   return *s;
 }
 
+// A truth drawn from the scenario's priors (seeded); phi_L's mean stays nominal unless drawn.
+ModelParams<double> draw_truth(const Scenario& sc, std::uint64_t seed, bool draw_phase) {
+  NormalSource draw(seed);
+  auto v = to_file_units(sc.nominal);
+  const auto s = to_file_units(sc.nominal_sigma);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] += s[i] * draw.next();
+  ModelParams<double> truth = from_file_units(v);
+  if (!draw_phase) truth.laser_phase_rad = sc.nominal.laser_phase_rad;
+  return truth;
+}
+
 struct MonteCarlo {
   int runs = 0, converged = 0, nis_inside = 0, scale_within_25pct = 0;
   std::vector<double> scales;
@@ -57,13 +68,8 @@ MonteCarlo monte_carlo(const char* file, int runs, double seconds, double noise_
     sc.noise.probability_sigma = sc.filter.assumed_noise.probability_sigma * noise_mismatch;
     sc.noise.atom_number = sc.filter.assumed_noise.atom_number / (noise_mismatch * noise_mismatch);
     sc.noise.seed = static_cast<std::uint64_t>(100 + run);
-    NormalSource draw(static_cast<std::uint64_t>(9000 + run));
-    auto v = to_file_units(sc.nominal);
-    const auto s = to_file_units(sc.nominal_sigma);
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] += s[i] * draw.next();
-    ModelParams<double> truth = from_file_units(v);
     // Unless drawn, phi_L's mean is the nominal one; its jitter is simulated either way.
-    if (!draw_phase) truth.laser_phase_rad = sc.nominal.laser_phase_rad;
+    const ModelParams<double> truth = draw_truth(sc, static_cast<std::uint64_t>(9000 + run), draw_phase);
     sc.truth = truth;
     auto m = simulate_measurements(traj, sc);
     EXPECT_TRUE(m);
@@ -162,12 +168,7 @@ TEST(CascadeMonteCarlo, ImperfectReferenceIsModelled) {
     for (int run = 0; run < 100; ++run) {
       Scenario sc = scenario("butterfly_drive0708.toml");
       sc.noise.seed = static_cast<std::uint64_t>(300 + run);
-      NormalSource draw(static_cast<std::uint64_t>(7000 + run));
-      auto v = to_file_units(sc.nominal);
-      const auto s = to_file_units(sc.nominal_sigma);
-      for (std::size_t i = 0; i < v.size(); ++i) v[i] += s[i] * draw.next();
-      ModelParams<double> truth = from_file_units(v);
-      truth.laser_phase_rad = sc.nominal.laser_phase_rad;
+      const ModelParams<double> truth = draw_truth(sc, static_cast<std::uint64_t>(7000 + run), false);
       sc.truth = truth;
       const Trajectory ref = with_gyro_errors(traj, arw, walk, static_cast<std::uint64_t>(5000 + run));
       if (modelled) {

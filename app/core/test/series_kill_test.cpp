@@ -58,6 +58,32 @@ bool wait_for_progress(int fd, int beats) {
   return true;
 }
 
+// Starts a recorder child on `path`, waits for `beats` block reports, waits `delay` more
+// (not for anything: it moves the kill to a different point of the write cycle, a block being
+// collected over ~2 ms, so some kills land inside a block write) and SIGKILLs it by pid.
+// Returns whether the child made progress and was killed by the signal.
+::testing::AssertionResult kill_recorder(const std::filesystem::path& path, int beats, std::chrono::microseconds delay) {
+  int fds[2];
+  if (pipe(fds) != 0) return ::testing::AssertionFailure() << "pipe failed";
+  const pid_t pid = fork();
+  if (pid < 0) return ::testing::AssertionFailure() << "fork failed";
+  if (pid == 0) {
+    close(fds[0]);
+    record_until_killed(path, fds[1]);
+  }
+  close(fds[1]);
+  const bool progressed = wait_for_progress(fds[0], beats);
+  std::this_thread::sleep_for(delay);
+  const bool sent = kill(pid, SIGKILL) == 0;
+  int status = 0;
+  const bool reaped = waitpid(pid, &status, 0) == pid;
+  close(fds[0]);
+  if (!progressed) return ::testing::AssertionFailure() << "the child made no progress";
+  if (!sent || !reaped || !WIFSIGNALED(status) || WTERMSIG(status) != SIGKILL)
+    return ::testing::AssertionFailure() << "the child was not killed by SIGKILL (status " << status << ")";
+  return ::testing::AssertionSuccess();
+}
+
 // RAMANBENCH_SERIES_KILL_ROUNDS raises the number of kills for a longer soak.
 int rounds() {
   const char* env = std::getenv("RAMANBENCH_SERIES_KILL_ROUNDS");
@@ -70,25 +96,7 @@ TEST_P(SeriesKill, KilledRecorderLeavesAReadablePrefix) {
   ramanbench::test::TempDir dir;
   for (int round = 0; round < rounds(); ++round) {
     const auto path = dir / (std::to_string(round) + GetParam());
-    int fds[2];
-    ASSERT_EQ(pipe(fds), 0);
-    const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      close(fds[0]);
-      record_until_killed(path, fds[1]);
-    }
-    close(fds[1]);
-    const bool progressed = wait_for_progress(fds[0], 1 + round % 5);
-    // Not a wait for anything: it moves the kill to a different point of the write cycle
-    // (a block is collected over ~2 ms here), so some kills land inside a block write.
-    std::this_thread::sleep_for(std::chrono::microseconds((round * 397) % 2500));
-    ASSERT_EQ(kill(pid, SIGKILL), 0);
-    int status = 0;
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
-    close(fds[0]);
-    ASSERT_TRUE(progressed) << "round " << round << ": the child made no progress";
-    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "round " << round << " status " << status;
+    ASSERT_TRUE(kill_recorder(path, 1 + round % 5, std::chrono::microseconds((round * 397) % 2500))) << "round " << round;
 
     auto c = read_series(path);
     ASSERT_TRUE(c) << "round " << round << ": " << c.error().what();
@@ -113,22 +121,7 @@ TEST_P(SeriesKill, KilledThenResumedHoldsEveryFrameOnce) {
   ramanbench::test::TempDir dir;
   for (int round = 0; round < std::max(4, rounds() / 2); ++round) {
     const auto path = dir / ("resumed" + std::to_string(round) + GetParam());
-    int fds[2];
-    ASSERT_EQ(pipe(fds), 0);
-    const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      close(fds[0]);
-      record_until_killed(path, fds[1]);
-    }
-    close(fds[1]);
-    const bool progressed = wait_for_progress(fds[0], 1 + round % 3);
-    std::this_thread::sleep_for(std::chrono::microseconds((round * 613) % 2500));
-    ASSERT_EQ(kill(pid, SIGKILL), 0);
-    int status = 0;
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
-    close(fds[0]);
-    ASSERT_TRUE(progressed) << "round " << round;
+    ASSERT_TRUE(kill_recorder(path, 1 + round % 3, std::chrono::microseconds((round * 613) % 2500))) << "round " << round;
 
     auto format = series_format_from_path(path);
     auto w = open_series_writer(*format, path, known_metadata(k_pixels), {.block_frames = k_block, .resume = true});
