@@ -84,6 +84,20 @@ bool wait_for_progress(int fd, int beats) {
   return ::testing::AssertionSuccess();
 }
 
+// Every row of `c` is the known frame of its index, bit for bit (a contiguous prefix from 0).
+::testing::AssertionResult holds_known_frames(const SeriesContents& c) {
+  for (std::size_t i = 0; i < c.frames(); ++i) {
+    const auto f = known_frame(i, k_pixels);
+    if (c.seq[i] != i) return ::testing::AssertionFailure() << "row " << i << " has sequence " << c.seq[i];
+    if (std::memcmp(&c.t_s[i], &f.t_s, sizeof(double)) != 0) return ::testing::AssertionFailure() << "row " << i << ": t_s";
+    if (std::memcmp(&c.counts[i * k_pixels], f.counts.data(), k_pixels * sizeof(double)) != 0)
+      return ::testing::AssertionFailure() << "row " << i << ": counts";
+    if (!c.raw.empty() && std::memcmp(&c.raw[i * k_pixels], f.raw.data(), k_pixels * sizeof(std::uint16_t)) != 0)
+      return ::testing::AssertionFailure() << "row " << i << ": raw";
+  }
+  return ::testing::AssertionSuccess();
+}
+
 // RAMANBENCH_SERIES_KILL_ROUNDS raises the number of kills for a longer soak.
 int rounds() {
   const char* env = std::getenv("RAMANBENCH_SERIES_KILL_ROUNDS");
@@ -101,17 +115,7 @@ TEST_P(SeriesKill, KilledRecorderLeavesAReadablePrefix) {
     auto c = read_series(path);
     ASSERT_TRUE(c) << "round " << round << ": " << c.error().what();
     ASSERT_GE(c->frames(), 1u) << "round " << round;
-    for (std::size_t i = 0; i < c->frames(); ++i) {
-      const auto f = known_frame(i, k_pixels);
-      ASSERT_EQ(c->seq[i], i) << "round " << round;
-      ASSERT_EQ(std::memcmp(&c->t_s[i], &f.t_s, sizeof(double)), 0) << "round " << round << " row " << i;
-      ASSERT_EQ(std::memcmp(&c->counts[i * k_pixels], f.counts.data(), k_pixels * sizeof(double)), 0)
-          << "round " << round << " row " << i;
-      if (!c->raw.empty()) {
-        ASSERT_EQ(std::memcmp(&c->raw[i * k_pixels], f.raw.data(), k_pixels * sizeof(std::uint16_t)), 0)
-            << "round " << round << " row " << i;
-      }
-    }
+    ASSERT_TRUE(holds_known_frames(*c)) << "round " << round;
   }
 }
 
@@ -138,17 +142,7 @@ TEST_P(SeriesKill, KilledThenResumedHoldsEveryFrameOnce) {
     auto c = read_series(path);
     ASSERT_TRUE(c) << "round " << round << ": " << c.error().what();
     ASSERT_EQ(c->frames(), total) << "round " << round;
-    for (std::size_t i = 0; i < c->frames(); ++i) {
-      const auto f = known_frame(i, k_pixels);
-      ASSERT_EQ(c->seq[i], i) << "round " << round;
-      ASSERT_EQ(std::memcmp(&c->t_s[i], &f.t_s, sizeof(double)), 0) << "round " << round << " row " << i;
-      ASSERT_EQ(std::memcmp(&c->counts[i * k_pixels], f.counts.data(), k_pixels * sizeof(double)), 0)
-          << "round " << round << " row " << i;
-      if (!c->raw.empty()) {
-        ASSERT_EQ(std::memcmp(&c->raw[i * k_pixels], f.raw.data(), k_pixels * sizeof(std::uint16_t)), 0)
-            << "round " << round << " row " << i;
-      }
-    }
+    ASSERT_TRUE(holds_known_frames(*c)) << "round " << round;
   }
 }
 
