@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fmt/core.h>
 #include <memory>
@@ -39,6 +40,11 @@ constexpr double k_paper_improvement_pct = 35.0;  // the paper's orientation-acc
 struct OrientationArgs {
   std::string trajectory, scenario, result, plots, out;
   int runs = 0;  // shot-noise Monte Carlo seeds; 0: none
+  bool three_axis = false;
+  // The strapdown gyro of the three-axis variant, ARW:WALK; default: the drive's MEMS gyro as the
+  // INS filter models it (ARW 1e-3 rad/sqrt(s); bias 1e-4 rad/s Gauss-Markov over 3600 s, i.e.
+  // a walk of 1e-4 sqrt(2 / 3600) = 2.4e-6 rad/s/sqrt(s)).
+  std::string gyro = "1e-3:2.4e-6";
 };
 
 // The parameters `calibrate` estimated, with the priors it used (to tell whose result it is).
@@ -305,6 +311,22 @@ int run_orientation(const OrientationArgs& a) {
                mc->sd_improvement_pct, k_paper_improvement_pct);
   }
 
+  if (a.three_axis) {
+    double arw = 0, walk = 0;
+    char tail = 0;
+    if (std::sscanf(a.gyro.c_str(), "%lf:%lf%c", &arw, &walk, &tail) != 2 || !(arw >= 0 && arw <= 1) || !(walk >= 0 && walk <= 1))
+      return report_error(cmd, fmt::format("--gyro '{}': expected ARW:WALK (rad/sqrt(s), rad/s/sqrt(s)), each in [0, 1]", a.gyro));
+    if (!res->all_values) return report_error(cmd, res->all_values_missing + " (--three-axis needs every parameter's estimate)");
+    auto mc = cal::three_axis_monte_carlo(tr, *sc, cal::from_file_units(*res->all_values), a.runs, arw, walk);
+    if (!mc) return report_error(cmd, fmt::format("{}: {}", a.trajectory, mc.error().message));
+    const auto mrad = [](const Eigen::Vector3d& v) { return fmt::format("{:.3f} / {:.3f} / {:.3f}", 1e3 * v.x(), 1e3 * v.y(), 1e3 * v.z()); };
+    fmt::print("three-axis strapdown ({} runs; gyro ARW {:g} rad/sqrt(s), bias walk {:g} rad/s/sqrt(s); the AI replaces it "
+               "about [{:g}, {:g}, {:g}]): attitude RMS about x / y / z: gyro only {} mrad, AI uncalibrated {} mrad, AI "
+               "calibrated {} mrad; improvement about the AI axis {:.1f} +- {:.1f} % (paper: {:.0f} %)\n",
+               a.runs, arw, walk, axis.x(), axis.y(), axis.z(), mrad(mc->mean_rms_gyro), mrad(mc->mean_rms_uncalibrated),
+               mrad(mc->mean_rms_calibrated), mc->mean_improvement_pct, mc->sd_improvement_pct, k_paper_improvement_pct);
+  }
+
   if (!a.out.empty()) {
     if (auto w = write_file_atomic(a.out, series_csv(*vs_truth, rate_ref, rate_ai, vs_att ? &*vs_att : nullptr)); !w)
       return report_error(cmd, w.error().message);
@@ -356,7 +378,15 @@ void add_orientation_command(CLI::App& root, CommandRun& run) {
                   "Also simulate the shots N times (shot noise, seeds from the scenario's) and report the "
                   "improvement as mean +- sigma")
       ->check(CLI::Range(1, 100000));
-  cmd->callback([args, &run] { run = [args] { return run_orientation(*args); }; });
+  cmd->add_flag("--three-axis", args->three_axis,
+                "With --runs: also integrate the attitude about every axis from a strapdown gyro, alone and with the "
+                "AI replacing it about its axis (uncalibrated and calibrated)");
+  cmd->add_option("--gyro", args->gyro, "The strapdown gyro of --three-axis, ARW:WALK (rad/sqrt(s), rad/s/sqrt(s))")
+      ->capture_default_str();
+  cmd->callback([args, &run] {
+    if (args->three_axis && args->runs == 0) throw CLI::RequiredError("--runs (with --three-axis)");
+    run = [args] { return run_orientation(*args); };
+  });
 }
 
 }  // namespace ramanbench::cli

@@ -83,3 +83,98 @@ Result<ShotOrientationMonteCarlo> shot_orientation_monte_carlo(const Trajectory&
 }
 
 }  // namespace ramanbench::calibration
+
+namespace ramanbench::calibration {
+namespace {
+
+constexpr double k_offset_tau_s = 30.0;  // low pass of the AI-minus-gyro offset
+
+Eigen::Matrix3d rotation(const Eigen::Vector3d& phi) {
+  const double a = phi.norm();
+  if (a < 1e-300) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(a, phi / a).toRotationMatrix();
+}
+
+// C_b^n of a strapdown integration of body rates (trapezoid per step, from identity).
+std::vector<Eigen::Matrix3d> integrate_attitude(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& w) {
+  std::vector<Eigen::Matrix3d> c(t.size(), Eigen::Matrix3d::Identity());
+  for (std::size_t k = 1; k < t.size(); ++k) c[k] = c[k - 1] * rotation(0.5 * (w[k - 1] + w[k]) * (t[k] - t[k - 1]));
+  return c;
+}
+
+AttitudeErrors errors_against(const std::vector<Eigen::Matrix3d>& truth, const std::vector<Eigen::Matrix3d>& est) {
+  AttitudeErrors e;
+  Eigen::Vector3d ss = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    const Eigen::AngleAxisd d(truth[k].transpose() * est[k]);
+    const Eigen::Vector3d v = d.angle() * d.axis();
+    ss += v.cwiseAbs2();
+    e.end_rad = v;
+  }
+  e.rms_rad = (ss / static_cast<double>(truth.size())).cwiseSqrt();
+  return e;
+}
+
+}  // namespace
+
+Result<ThreeAxisMonteCarlo> three_axis_monte_carlo(const Trajectory& traj, const Scenario& sc,
+                                                   const ModelParams<double>& calibrated, int runs, double arw,
+                                                   double walk) {
+  if (!sc.truth) return fail(Errc::invalid_argument, fmt::format("{}: [truth] is needed to simulate shots", sc.name));
+  if (runs < 1) return fail(Errc::invalid_argument, "orientation: --runs must be at least 1");
+  const SensorModel model(sc.sensor);
+  const Eigen::Vector3d n = sc.sensor.axis.normalized();
+  const auto truth_att = integrate_attitude(traj.t_s, traj.omega_rad_s);
+  ThreeAxisMonteCarlo mc;
+  for (int run = 0; run < runs; ++run) {
+    Scenario s = sc;
+    s.noise.seed = sc.noise.seed + static_cast<std::uint64_t>(run);
+    auto m = simulate_measurements(traj, s);
+    if (!m) return tl::unexpected(m.error());
+    if (m->shots.empty()) return fail(Errc::invalid_argument, "orientation: no shot on this trajectory");
+    const Trajectory gyro = with_gyro_errors(traj, arw, walk, s.noise.seed + 7777);
+    // Per cycle, the along-axis correction: AI rate minus the gyro's mean over the sequence.
+    auto fused = [&](const ModelParams<double>& theta) {
+      std::vector<Eigen::Vector3d> w = gyro.omega_rad_s;
+      double correction = 0;
+      std::size_t next = 0;
+      for (std::size_t k = 0; k < w.size(); ++k) {
+        while (next < m->shots.size() && m->shots[next].input.t_s <= traj.t_s[k]) {
+          const Shot& sh = m->shots[next];
+          // The gyro's mean rate over the shot's sequence, integrated as the AI integrates it.
+          const double gyro_mean = shot_input_at(gyro, sc.sensor, sh.input.t_s).omega_ref_rad_s;
+          // The AI sees 20 % of each cycle, so it cannot take the gyro's white noise away;
+          // what it can set is the gyro's along-axis offset: a first-order low pass (30 s)
+          // of AI rate minus the gyro's mean over the sequence.
+          const double offset = recover_rate(model, theta, sh) - gyro_mean;
+          correction = next == 0 ? offset : correction + (sc.sensor.cycle_s / k_offset_tau_s) * (offset - correction);
+          ++next;
+        }
+        w[k] += correction * n;
+      }
+      return integrate_attitude(traj.t_s, w);
+    };
+    ThreeAxisRun r;
+    r.gyro_only = errors_against(truth_att, integrate_attitude(traj.t_s, gyro.omega_rad_s));
+    r.ai_uncalibrated = errors_against(truth_att, fused(sc.nominal));
+    r.ai_calibrated = errors_against(truth_att, fused(calibrated));
+    mc.runs.push_back(r);
+  }
+  const double N = static_cast<double>(mc.runs.size());
+  const auto axis_rms = [&](const AttitudeErrors& e) { return std::abs(n.dot(e.rms_rad)); };
+  std::vector<double> gains;
+  for (const auto& r : mc.runs) {
+    mc.mean_rms_gyro += r.gyro_only.rms_rad / N;
+    mc.mean_rms_uncalibrated += r.ai_uncalibrated.rms_rad / N;
+    mc.mean_rms_calibrated += r.ai_calibrated.rms_rad / N;
+    const double unc = axis_rms(r.ai_uncalibrated);
+    gains.push_back(unc > 0 ? 100.0 * (1.0 - axis_rms(r.ai_calibrated) / unc) : 0.0);
+  }
+  for (double g : gains) mc.mean_improvement_pct += g / N;
+  double ss = 0;
+  for (double g : gains) ss += (g - mc.mean_improvement_pct) * (g - mc.mean_improvement_pct);
+  mc.sd_improvement_pct = gains.size() > 1 ? std::sqrt(ss / (N - 1)) : 0.0;
+  return mc;
+}
+
+}  // namespace ramanbench::calibration

@@ -71,3 +71,25 @@ TEST(ShotOrientation, NominalAsCalibratedImprovesNothingAndTheTruthDoes) {
   EXPECT_FALSE(shot_orientation_monte_carlo(traj, no_truth, sc.nominal, 1));
   EXPECT_FALSE(shot_orientation_monte_carlo(traj, sc, sc.nominal, 0));
 }
+
+// The three-axis variant: with a perfect gyro, noise-free shots and the truth as calibrated,
+// every attitude error vanishes; with the nominal as calibrated the AI's error shows about its
+// axis only through the attitude it feeds.
+TEST(ShotOrientation, ThreeAxisIsExactWithoutErrors) {
+  Scenario sc = butterfly();
+  sc.noise.probability_sigma = 0;
+  sc.noise.atom_number = 0;
+  sc.noise.laser_phase_sigma_rad = 0;
+  const auto traj = drive(60);
+  auto mc = three_axis_monte_carlo(traj, sc, *sc.truth, 1, 0, 0);
+  ASSERT_TRUE(mc) << mc.error().message;
+  EXPECT_LT(mc->mean_rms_gyro.maxCoeff(), 1e-12);
+  EXPECT_LT(mc->mean_rms_calibrated.maxCoeff(), 1e-8);
+  EXPECT_GT(mc->mean_rms_uncalibrated.maxCoeff(), 1e-6);
+  EXPECT_NEAR(mc->mean_improvement_pct, 100, 0.1);
+  // A gyro with errors and no AI help is worse than a perfect one; runs and truth are checked.
+  auto noisy = three_axis_monte_carlo(traj, sc, *sc.truth, 2, 1e-5, 1e-7);
+  ASSERT_TRUE(noisy);
+  EXPECT_GT(noisy->mean_rms_gyro.minCoeff(), 1e-6);
+  EXPECT_FALSE(three_axis_monte_carlo(traj, sc, *sc.truth, 0, 0, 0));
+}

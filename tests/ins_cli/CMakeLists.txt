@@ -131,6 +131,14 @@ if(EXISTS ${_imu})
                COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly} --result ${_out}/r_no_values.json
                        --runs 2
                MAX_LINES 1 STDERR "r_no_values.json: missing key 'parameters.k_eff_per_m.value' \\(--runs needs every parameter's estimate\\)")
+  ins_cli_test(orientation_three_axis 0 REQUIRES orient_cal_butterfly_drive0708
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly}
+                       --result ${_out}/butterfly_drive0708.json --runs 3 --three-axis --gyro 5.8e-7:1e-8
+               STDOUT "three-axis strapdown \\(3 runs; gyro ARW 5.8e-07[^\n]*attitude RMS about x / y / z: gyro only [0-9.]+ / [0-9.]+ / [0-9.]+ mrad")
+  ins_cli_test(orientation_three_axis_needs_runs 2 REQUIRES orient_cal_butterfly_drive0708
+               COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly}
+                       --result ${_out}/butterfly_drive0708.json --three-axis
+               MAX_LINES 1 STDERR "--runs")
   ins_cli_test(orientation_runs_zero 2 REQUIRES orient_cal_butterfly_drive0708
                COMMAND orientation --trajectory ${_out}/orient_traj.csv --scenario ${_bfly}
                        --result ${_out}/butterfly_drive0708.json --runs 0

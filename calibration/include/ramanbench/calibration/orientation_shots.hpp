@@ -11,6 +11,8 @@
 #include "ramanbench/calibration/scenario.hpp"
 #include "ramanbench/calibration/trajectory.hpp"
 
+#include <Eigen/Geometry>
+
 namespace ramanbench::calibration {
 
 // The rate at which the sensor model with parameters `theta` (its bias included) gives the
@@ -37,5 +39,34 @@ struct ShotOrientationMonteCarlo {
 // same sum of the true shot rates. Needs scenario.truth and runs >= 1.
 Result<ShotOrientationMonteCarlo> shot_orientation_monte_carlo(const Trajectory& traj, const Scenario& scenario,
                                                                const ModelParams<double>& calibrated, int runs);
+
+}  // namespace ramanbench::calibration
+
+namespace ramanbench::calibration {
+
+// The three-axis variant: the attitude from strapdown integration of a gyro (the trajectory's
+// rates plus the given gyro errors), and the same with the AI taking over the gyro's rate about
+// its axis: the gyro's rate along n_AI is shifted by a 30 s low pass of the AI's rate minus
+// the gyro's mean over each shot's sequence. The AI thus sets the along-axis offset (bias and
+// its walk); the gyro keeps the motion between shots, its white noise and the other axes (the
+// AI observes 20 % of each cycle and cannot replace them). Each attitude is compared with the
+// integration of the true rates; errors are the small rotation C_true^T C about each body axis.
+struct AttitudeErrors {
+  Eigen::Vector3d rms_rad = Eigen::Vector3d::Zero();  // about body x, y, z
+  Eigen::Vector3d end_rad = Eigen::Vector3d::Zero();
+};
+struct ThreeAxisRun {
+  AttitudeErrors gyro_only, ai_uncalibrated, ai_calibrated;
+};
+struct ThreeAxisMonteCarlo {
+  std::vector<ThreeAxisRun> runs;
+  Eigen::Vector3d mean_rms_gyro = Eigen::Vector3d::Zero(), mean_rms_uncalibrated = Eigen::Vector3d::Zero(),
+                  mean_rms_calibrated = Eigen::Vector3d::Zero();
+  // About the AI axis: 100 (1 - RMS_cal / RMS_unc), mean and sigma over the runs.
+  double mean_improvement_pct = 0, sd_improvement_pct = 0;
+};
+Result<ThreeAxisMonteCarlo> three_axis_monte_carlo(const Trajectory& traj, const Scenario& scenario,
+                                                   const ModelParams<double>& calibrated, int runs,
+                                                   double gyro_arw_rad_per_sqrt_s, double gyro_bias_walk_rad_s_per_sqrt_s);
 
 }  // namespace ramanbench::calibration
