@@ -39,6 +39,25 @@ double recover_rate(const SensorModel& model, const ModelParams<double>& theta, 
   return omega;
 }
 
+bool rate_is_determined(const SensorModel& model, const ModelParams<double>& theta, const Shot& shot, double omega) {
+  ShotInput in = shot.input;
+  const double h = 1e-7;
+  auto slope = [&](double w) {
+    in.omega_ref_rad_s = w + h;
+    const double up = model.probability(theta, in);
+    in.omega_ref_rad_s = w - h;
+    return std::abs(up - model.probability(theta, in)) / (2 * h);
+  };
+  in.omega_ref_rad_s = omega + h;
+  const double phi_plus = model.phase_rad(theta, in);
+  in.omega_ref_rad_s = omega - h;
+  const double dphi = std::abs(model.phase_rad(theta, in) - phi_plus) / (2 * h);
+  if (!(dphi > 0)) return false;
+  const double quarter = 0.25 * k_pi / dphi;
+  const double here = slope(omega);
+  return here >= 0.5 * std::max({here, slope(omega - quarter), slope(omega + quarter)});
+}
+
 Result<ShotOrientationMonteCarlo> shot_orientation_monte_carlo(const Trajectory& traj, const Scenario& sc,
                                                                const ModelParams<double>& calibrated, int runs) {
   if (!sc.truth) return fail(Errc::invalid_argument, fmt::format("{}: [truth] is needed to simulate shots", sc.name));
@@ -54,14 +73,20 @@ Result<ShotOrientationMonteCarlo> shot_orientation_monte_carlo(const Trajectory&
     // Angle = sum of rate x cycle over the shots (the AI samples its rate once a cycle); the
     // reference is the true shot rate summed the same way, so only the AI's errors remain.
     double th_ref = 0, th_cal = 0, th_unc = 0, s_cal = 0, s_unc = 0;
+    std::size_t used = 0;
     for (const Shot& shot : m->shots) {
+      // Only shots the bench put at mid-fringe determine a rate (the modulation cycle puts the
+      // others at an extremum); the same shots make all three sums.
+      if (!rate_is_determined(model, sc.nominal, shot, shot.input.omega_ref_rad_s)) continue;
+      ++used;
       th_ref += shot.input.omega_ref_rad_s * sc.sensor.cycle_s;
       th_cal += recover_rate(model, calibrated, shot) * sc.sensor.cycle_s;
       th_unc += recover_rate(model, sc.nominal, shot) * sc.sensor.cycle_s;
       s_cal += (th_cal - th_ref) * (th_cal - th_ref);
       s_unc += (th_unc - th_ref) * (th_unc - th_ref);
     }
-    const double n = static_cast<double>(m->shots.size());
+    if (used < 2) return fail(Errc::invalid_argument, "orientation: fewer than 2 shots at mid-fringe on this trajectory");
+    const double n = static_cast<double>(used);
     ShotOrientation o;
     o.rms_calibrated_rad = std::sqrt(s_cal / n);
     o.rms_uncalibrated_rad = std::sqrt(s_unc / n);
@@ -137,6 +162,7 @@ Result<ThreeAxisMonteCarlo> three_axis_monte_carlo(const Trajectory& traj, const
     auto fused = [&](const ModelParams<double>& theta) {
       std::vector<Eigen::Vector3d> w = gyro.omega_rad_s;
       double correction = 0;
+      bool started = false;
       std::size_t next = 0;
       for (std::size_t k = 0; k < w.size(); ++k) {
         while (next < m->shots.size() && m->shots[next].input.t_s <= traj.t_s[k]) {
@@ -146,8 +172,12 @@ Result<ThreeAxisMonteCarlo> three_axis_monte_carlo(const Trajectory& traj, const
           // The AI sees 20 % of each cycle, so it cannot take the gyro's white noise away;
           // what it can set is the gyro's along-axis offset: a first-order low pass (30 s)
           // of AI rate minus the gyro's mean over the sequence.
-          const double offset = recover_rate(model, theta, sh) - gyro_mean;
-          correction = next == 0 ? offset : correction + (sc.sensor.cycle_s / k_offset_tau_s) * (offset - correction);
+          if (rate_is_determined(model, sc.nominal, sh, sh.input.omega_ref_rad_s)) {
+            const double ai = recover_rate(model, theta, sh);
+            const double offset = ai - gyro_mean;
+            correction = !started ? offset : correction + (sc.sensor.cycle_s / k_offset_tau_s) * (offset - correction);
+            started = true;
+          }
           ++next;
         }
         w[k] += correction * n;

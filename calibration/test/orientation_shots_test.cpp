@@ -59,13 +59,16 @@ TEST(ShotOrientation, NominalAsCalibratedImprovesNothingAndTheTruthDoes) {
   ASSERT_TRUE(same) << same.error().message;
   ASSERT_EQ(same->runs.size(), 5u);
   for (const auto& r : same->runs) EXPECT_EQ(r.improvement_pct, 0.0);
-  auto best = shot_orientation_monte_carlo(traj, sc, *sc.truth, 20);
+  // With the truth only the shots' read-out noise remains (the laser-phase jitter, which
+  // reads as a correlated rate error no calibration removes, is off here): a random walk of
+  // ~5e-7 rad/s x 0.5 s per shot, far below the nominal's misreading (~2e-6 rad/s).
+  Scenario quiet = sc;
+  quiet.noise.laser_phase_sigma_rad = 0;
+  auto best = shot_orientation_monte_carlo(traj, quiet, *sc.truth, 20);
   ASSERT_TRUE(best) << best.error().message;
-  // With the truth only the shots' noise remains; the laser-phase jitter (3 mrad, 10 s) reads
-  // as a correlated rate error and dominates it. Calibration still helps in the mean.
-  EXPECT_GT(best->mean_improvement_pct, 0);
+  EXPECT_GT(best->mean_improvement_pct, 80);
   EXPECT_GT(best->sd_improvement_pct, 0);
-  EXPECT_LT(best->mean_rms_calibrated_rad, best->mean_rms_uncalibrated_rad);
+  EXPECT_LT(best->mean_rms_calibrated_rad, 0.2 * best->mean_rms_uncalibrated_rad);
   Scenario no_truth = sc;
   no_truth.truth.reset();
   EXPECT_FALSE(shot_orientation_monte_carlo(traj, no_truth, sc.nominal, 1));

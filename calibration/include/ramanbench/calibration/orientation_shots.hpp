@@ -16,10 +16,14 @@
 namespace ramanbench::calibration {
 
 // The rate at which the sensor model with parameters `theta` (its bias included) gives the
-// shot's measured probability: Newton steps from the shot's reference rate, where the bench
-// commands mid-fringe, each limited to a quarter fringe. A probability beyond the fringe's
-// reach gives the rate at its nearest extremum.
+// shot's measured probability: Newton steps from the shot's reference rate, each limited to a
+// quarter fringe. A probability beyond the fringe's reach gives the rate at its nearest
+// extremum.
 double recover_rate(const SensorModel& model, const ModelParams<double>& theta, const Shot& shot);
+// Whether the shot determines a rate at all: the phase-modulation cycle puts half the shots
+// near a fringe extremum, where dP/domega vanishes; a shot is usable when its slope is at
+// least half the steepest slope a quarter fringe either side.
+bool rate_is_determined(const SensorModel& model, const ModelParams<double>& theta, const Shot& shot, double omega);
 
 struct ShotOrientation {
   double rms_calibrated_rad = 0, rms_uncalibrated_rad = 0;
@@ -35,8 +39,9 @@ struct ShotOrientationMonteCarlo {
 
 // `runs` seeds from scenario.noise.seed: each simulates the shots along `traj` (projection,
 // detection and laser-phase noise; scenario.truth), recovers every shot's rate with
-// `calibrated` and with scenario.nominal, sums rate x cycle for each and compares with the
-// same sum of the true shot rates. Needs scenario.truth and runs >= 1.
+// `calibrated` and with scenario.nominal, sums rate x cycle for each over the shots the bench
+// put at mid-fringe (rate_is_determined with the nominal at the reference rate) and compares
+// with the same sum of the true shot rates. Needs scenario.truth and runs >= 1.
 Result<ShotOrientationMonteCarlo> shot_orientation_monte_carlo(const Trajectory& traj, const Scenario& scenario,
                                                                const ModelParams<double>& calibrated, int runs);
 
