@@ -11,6 +11,9 @@
 #include "ramanbench/calibration/cascade.hpp"
 #include "ramanbench/calibration/scenario.hpp"
 #include "ramanbench/calibration/sil.hpp"
+#include "ramanbench/calibration/report.hpp"
+
+#include <nlohmann/json.hpp>
 #include "ramanbench/calibration/trajectory.hpp"
 
 using namespace ramanbench::calibration;
@@ -71,4 +74,28 @@ TEST(NoiseScaleEstimator, TheCascadeNeverReadsTheWorldsNoise) {
   EXPECT_EQ(a.value.back(), b.value.back());
   EXPECT_EQ(a.sigma.back(), b.sigma.back());
   EXPECT_EQ(a.noise_scale, b.noise_scale);
+}
+
+// R.json reports the scale with its sigma, and a warning once it leaves [0.7, 1.4].
+TEST(NoiseScaleEstimator, ReportCarriesTheScaleAndWarnsOutsideItsBand) {
+  auto sc = read_scenario("../../assets/scenarios/butterfly_drive0708.toml");
+  ASSERT_TRUE(sc) << sc.error().message;
+  auto traj = read_trajectory_csv("../../assets/trajectories/drive0708_0-300s.csv");
+  ASSERT_TRUE(traj);
+  for (double mismatch : {1.0, 2.0}) {
+    Scenario world = *sc;
+    world.noise.probability_sigma = sc->filter.assumed_noise.probability_sigma * mismatch;
+    world.noise.atom_number = sc->filter.assumed_noise.atom_number / (mismatch * mismatch);
+    auto m = simulate_measurements(*traj, world);
+    ASSERT_TRUE(m);
+    const CascadeResult r = run_cascade(*m, *sc);
+    const auto j = nlohmann::json::parse(report_json(make_report(r, *m, *sc)));
+    const auto& ns = j["consistency"]["noise_scale"];
+    EXPECT_NEAR(ns["value"].get<double>(), mismatch, 4 * ns["sigma"].get<double>()) << mismatch;
+    EXPECT_EQ(ns["assumed"]["probability_sigma"].get<double>(), 1e-3);
+    EXPECT_EQ(j.contains("warnings"), mismatch > 1.4) << j.dump();
+    if (mismatch > 1.4) {
+      EXPECT_NE(j["warnings"][0].get<std::string>().find("times the [filter] assumption"), std::string::npos);
+    }
+  }
 }

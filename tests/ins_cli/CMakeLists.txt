@@ -174,6 +174,14 @@ if(EXISTS ${_nav})
   ins_cli_test(d2_navgrade_cal 0 REQUIRES d2_navgrade_sim
                COMMAND calibrate --measurements ${_out}/d2_navgrade_shots.csv --scenario ${_navgrade} --out ${_out}/d2_navgrade.json
                STDOUT "status converged")
+  # A reference file on dataset 2: the truth itself with a navigation-grade gyro's errors.
+  ins_cli_test(d2_reference_file_sim 0 REQUIRES d2_traj SETUP d2_reference_file_sim
+               COMMAND simulate-ai --trajectory ${_out}/d2_traj.csv --reference ${_out}/d2_traj.csv --scenario ${_navgrade}
+                       --reference-noise 5.8e-7:1e-8 --out ${_out}/d2_reffile_shots.csv
+               STDOUT "reference .*d2_traj.csv with gyro errors 5.8e-7:1e-8")
+  ins_cli_test(d2_reference_file_cal 0 REQUIRES d2_reference_file_sim
+               COMMAND calibrate --measurements ${_out}/d2_reffile_shots.csv --scenario ${_navgrade} --out ${_out}/d2_reffile.json
+               STDOUT "status converged")
   ins_cli_test(reference_noise_bad 1 REQUIRES d2_traj
                COMMAND simulate-ai --trajectory ${_out}/d2_traj.csv --scenario ${_navgrade} --reference-noise 5.8e-7
                        --out ${_out}/never.csv
