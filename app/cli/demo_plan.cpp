@@ -17,6 +17,25 @@ instruments::LaserSimConfig demo_laser_config() {
   return c;
 }
 
+namespace {
+
+// The three simulated units of one film model, one per excitation range (TOML table array).
+std::string spectrometer_units(std::string_view table, std::string_view sample) {
+  struct Unit {
+    const char* range_nm;
+    const char* extra;
+    int min_nm, max_nm;
+  };
+  constexpr Unit units[] = {{"326:362", "", 300, 400}, {"738:930", "", 700, 800}, {"1105:1400", "&detector=ingaas", 1000, 1100}};
+  std::string out;
+  for (const auto& u : units)
+    out += fmt::format("{}[[{}]]\nuri = \"sim:usb2000plus?sample={}&range_nm={}{}\"\nmin_excitation_nm = {}\nmax_excitation_nm = {}\n",
+                       out.empty() ? "" : "\n", table, sample, u.range_nm, u.extra, u.min_nm, u.max_nm);
+  return out;
+}
+
+}  // namespace
+
 std::string demo_plan_text(const std::string& laser_uri, const std::filesystem::path& calibration_result) {
   return fmt::format(R"(# The Rb-film excitation sweep of `ramanbench demo`: the paper's 325, 735 and 1100 nm and the
 # calibration's lambda_opt. Rerun it while a laser simulator listens at the URI below:
@@ -31,21 +50,7 @@ laser = "{laser}"
 # One unit per excitation range, as on a real bench: Raman light from 325 nm excitation lies
 # at 327-345 nm, from 735-780 nm at 745-900 nm, and from 1100 nm at 1124-1380 nm, where
 # silicon is blind and an InGaAs array is needed.
-[[instruments.spectrometers]]
-uri = "sim:usb2000plus?sample=rb-film&range_nm=326:362"
-min_excitation_nm = 300
-max_excitation_nm = 400
-
-[[instruments.spectrometers]]
-uri = "sim:usb2000plus?sample=rb-film&range_nm=738:930"
-min_excitation_nm = 700
-max_excitation_nm = 800
-
-[[instruments.spectrometers]]
-uri = "sim:usb2000plus?sample=rb-film&range_nm=1105:1400&detector=ingaas"
-min_excitation_nm = 1000
-max_excitation_nm = 1100
-
+{instrument_units}
 [calibration]
 # relative to this plan's folder
 result = "{result}"
@@ -75,21 +80,7 @@ excitation_nm = [325, 735, 1100, "calibrated"]
 power_mw = [0.5, 10, 150, 10]
 repeats = 3
 
-[[sample.spectrometers]]
-uri = "sim:usb2000plus?sample=rb-film-physics&range_nm=326:362"
-min_excitation_nm = 300
-max_excitation_nm = 400
-
-[[sample.spectrometers]]
-uri = "sim:usb2000plus?sample=rb-film-physics&range_nm=738:930"
-min_excitation_nm = 700
-max_excitation_nm = 800
-
-[[sample.spectrometers]]
-uri = "sim:usb2000plus?sample=rb-film-physics&range_nm=1105:1400&detector=ingaas"
-min_excitation_nm = 1000
-max_excitation_nm = 1100
-
+{physics_units}
 [processing.despike]
 threshold = 6
 
@@ -111,7 +102,9 @@ profile = "pseudo-voigt"
 [output]
 formats = ["csv", "jdx", "json", "png"]
 )",
-                     fmt::arg("laser", laser_uri), fmt::arg("result", calibration_result.string()));
+                     fmt::arg("laser", laser_uri), fmt::arg("result", calibration_result.string()),
+                     fmt::arg("instrument_units", spectrometer_units("instruments.spectrometers", "rb-film")),
+                     fmt::arg("physics_units", spectrometer_units("sample.spectrometers", "rb-film-physics")));
 }
 
 }  // namespace ramanbench::cli

@@ -15,6 +15,13 @@ Scenario butterfly() {
   EXPECT_TRUE(s) << s.error().message;
   return *s;
 }
+// The same scenario with no read-out noise and no laser-phase jitter.
+Scenario noise_free(Scenario sc) {
+  sc.noise.probability_sigma = 0;
+  sc.noise.atom_number = 0;
+  sc.noise.laser_phase_sigma_rad = 0;
+  return sc;
+}
 Trajectory drive(double seconds) {
   auto t = read_trajectory_csv("../../assets/trajectories/drive0708_0-300s.csv");
   EXPECT_TRUE(t) << t.error().message;
@@ -29,10 +36,7 @@ Trajectory drive(double seconds) {
 }  // namespace
 
 TEST(ShotOrientation, ANoiseFreeShotGivesBackItsTrueRate) {
-  Scenario sc = butterfly();
-  sc.noise.probability_sigma = 0;
-  sc.noise.atom_number = 0;
-  sc.noise.laser_phase_sigma_rad = 0;
+  const Scenario sc = noise_free(butterfly());
   const auto traj = drive(60);
   auto m = simulate_measurements(traj, sc);
   ASSERT_TRUE(m);
@@ -79,10 +83,7 @@ TEST(ShotOrientation, NominalAsCalibratedImprovesNothingAndTheTruthDoes) {
 // every attitude error vanishes; with the nominal as calibrated the AI's error shows about its
 // axis only through the attitude it feeds.
 TEST(ShotOrientation, ThreeAxisIsExactWithoutErrors) {
-  Scenario sc = butterfly();
-  sc.noise.probability_sigma = 0;
-  sc.noise.atom_number = 0;
-  sc.noise.laser_phase_sigma_rad = 0;
+  const Scenario sc = noise_free(butterfly());
   const auto traj = drive(60);
   auto mc = three_axis_monte_carlo(traj, sc, *sc.truth, 1, 0, 0);
   ASSERT_TRUE(mc) << mc.error().message;
