@@ -1,6 +1,8 @@
 // Helpers shared by the subcommands.
 #include <fmt/core.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <cstdlib>
 #include <optional>
@@ -58,6 +60,18 @@ void require_finite_numbers(CLI::App& app) {
   for (CLI::Option* o : app.get_options())
     if (o->get_type_name().rfind("FLOAT", 0) == 0) o->check(finite);  // "FLOAT" or "FLOAT:..." with validators
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) require_finite_numbers(*sub);
+}
+
+Result<GyroErrors> parse_gyro_errors(const std::string& text, std::string_view option) {
+  GyroErrors g;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf:%lf%c", &g.arw_rad_per_sqrt_s, &g.bias_walk_rad_s_per_sqrt_s, &tail) != 2 ||
+      !(g.arw_rad_per_sqrt_s >= 0 && g.arw_rad_per_sqrt_s <= 1) ||
+      !(g.bias_walk_rad_s_per_sqrt_s >= 0 && g.bias_walk_rad_s_per_sqrt_s <= 1))
+    return fail(Errc::invalid_argument, fmt::format("{} '{}': expected ARW:WALK, angle random walk in rad/sqrt(s) and "
+                                                    "bias walk in rad/s/sqrt(s), each in [0, 1]",
+                                                    option, text));
+  return g;
 }
 
 }  // namespace ramanbench::cli

@@ -48,4 +48,11 @@ extern const CLI::Validator k_non_negative;
 // NaN and infinity are never a value (`--for nan` used to mean "no end").
 void require_finite_numbers(CLI::App& app);
 
+// A gyro's errors as "ARW:WALK" (angle random walk rad/sqrt(s), bias walk rad/s/sqrt(s), each
+// in [0, 1]); the error names the option and the text.
+struct GyroErrors {
+  double arw_rad_per_sqrt_s = 0, bias_walk_rad_s_per_sqrt_s = 0;
+};
+Result<GyroErrors> parse_gyro_errors(const std::string& text, std::string_view option);
+
 }  // namespace ramanbench::cli

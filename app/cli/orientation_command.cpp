@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fmt/core.h>
 #include <memory>
@@ -236,6 +235,9 @@ std::string series_csv(const ins::OrientationComparison& c, std::span<const doub
 
 int run_orientation(const OrientationArgs& a) {
   constexpr std::string_view cmd = "orientation";
+  // Options first: a bad --gyro is reported before any work.
+  auto gyro = parse_gyro_errors(a.gyro, "--gyro");
+  if (!gyro) return report_error(cmd, gyro.error().message);
   auto sc = cal::read_scenario(a.scenario);
   if (!sc) return report_error(cmd, sc.error().message);
   if (!sc->truth)
@@ -312,10 +314,7 @@ int run_orientation(const OrientationArgs& a) {
   }
 
   if (a.three_axis) {
-    double arw = 0, walk = 0;
-    char tail = 0;
-    if (std::sscanf(a.gyro.c_str(), "%lf:%lf%c", &arw, &walk, &tail) != 2 || !(arw >= 0 && arw <= 1) || !(walk >= 0 && walk <= 1))
-      return report_error(cmd, fmt::format("--gyro '{}': expected ARW:WALK (rad/sqrt(s), rad/s/sqrt(s)), each in [0, 1]", a.gyro));
+    const double arw = gyro->arw_rad_per_sqrt_s, walk = gyro->bias_walk_rad_s_per_sqrt_s;
     if (!res->all_values) return report_error(cmd, res->all_values_missing + " (--three-axis needs every parameter's estimate)");
     auto mc = cal::three_axis_monte_carlo(tr, *sc, cal::from_file_units(*res->all_values), a.runs, arw, walk);
     if (!mc) return report_error(cmd, fmt::format("{}: {}", a.trajectory, mc.error().message));

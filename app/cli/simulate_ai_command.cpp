@@ -4,7 +4,6 @@
 // (an INS solution or the raw gyro), as a real sensor's would.
 #include <fmt/core.h>
 
-#include <cstdio>
 #include <memory>
 #include <optional>
 
@@ -36,14 +35,9 @@ int run_simulate(const SimulateArgs& a) {
   }
   if (!a.reference_noise.empty()) {
     // ARW:WALK, a gyro's errors added to the reference (or to the trajectory as its reference).
-    double arw = 0, walk = 0;
-    char tail = 0;
-    if (std::sscanf(a.reference_noise.c_str(), "%lf:%lf%c", &arw, &walk, &tail) != 2 || !(arw >= 0 && arw <= 1) ||
-        !(walk >= 0 && walk <= 1))
-      return report_error("simulate-ai", fmt::format("--reference-noise '{}': expected ARW:WALK, angle random walk in "
-                                                     "rad/sqrt(s) and bias walk in rad/s/sqrt(s), each in [0, 1]",
-                                                     a.reference_noise));
-    ref = cal::with_gyro_errors(ref ? *ref : *traj, arw, walk, sc->noise.seed + 1);
+    auto g = parse_gyro_errors(a.reference_noise, "--reference-noise");
+    if (!g) return report_error("simulate-ai", g.error().message);
+    ref = cal::with_gyro_errors(ref ? *ref : *traj, g->arw_rad_per_sqrt_s, g->bias_walk_rad_s_per_sqrt_s, sc->noise.seed + 1);
   }
   auto m = cal::simulate_measurements(*traj, *sc, ref ? &*ref : nullptr);
   if (!m) return report_error("simulate-ai", fmt::format("{}{}", ref ? a.reference + ": " : "", m.error().message));

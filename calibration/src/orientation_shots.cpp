@@ -5,32 +5,63 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "ramanbench/calibration/constants.hpp"
 #include "ramanbench/calibration/sil.hpp"
 
 namespace ramanbench::calibration {
+namespace {
+
+constexpr double k_rate_step = 1e-7;  // rad/s: small against a fringe, large against rounding
+
+// A quarter fringe in rate (rad/s) at omega: pi/4 over dphi/domega; 0 when the phase does not
+// depend on the rate.
+double quarter_fringe(const SensorModel& model, const ModelParams<double>& theta, ShotInput in, double omega) {
+  in.omega_ref_rad_s = omega + k_rate_step;
+  const double phi_plus = model.phase_rad(theta, in);
+  in.omega_ref_rad_s = omega - k_rate_step;
+  const double dphi = std::abs(phi_plus - model.phase_rad(theta, in)) / (2 * k_rate_step);
+  return dphi > 0 ? 0.25 * k_pi / dphi : 0.0;
+}
+
+// dP/domega at omega (central difference).
+double probability_slope(const SensorModel& model, const ModelParams<double>& theta, ShotInput in, double omega) {
+  in.omega_ref_rad_s = omega + k_rate_step;
+  const double up = model.probability(theta, in);
+  in.omega_ref_rad_s = omega - k_rate_step;
+  return (up - model.probability(theta, in)) / (2 * k_rate_step);
+}
+
+// The shots of one Monte Carlo run: the scenario's noise seed advanced by the run index.
+Result<MeasurementSet> shots_of_run(const Trajectory& traj, const Scenario& sc, int run) {
+  Scenario s = sc;
+  s.noise.seed = sc.noise.seed + static_cast<std::uint64_t>(run);
+  return simulate_measurements(traj, s);
+}
+
+// Mean and sample standard deviation (0 for one value).
+std::pair<double, double> mean_and_sd(const std::vector<double>& v) {
+  double mean = 0;
+  for (double x : v) mean += x / static_cast<double>(v.size());
+  double ss = 0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  return {mean, v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0};
+}
+
+}  // namespace
 
 double recover_rate(const SensorModel& model, const ModelParams<double>& theta, const Shot& shot) {
-  ShotInput in = shot.input;
-  const double omega0 = in.omega_ref_rad_s;
-  auto p_at = [&](double omega) {
-    in.omega_ref_rad_s = omega;
-    return model.probability(theta, in);
-  };
-  // The phase per rate, from a step small against a fringe: dphi/domega at omega0.
-  const double h = 1e-7;
-  in.omega_ref_rad_s = omega0 + h;
-  const double phi_plus = model.phase_rad(theta, in);
-  in.omega_ref_rad_s = omega0 - h;
-  const double phi_minus = model.phase_rad(theta, in);
-  const double dphi = (phi_plus - phi_minus) / (2 * h);
-  if (!(std::abs(dphi) > 0)) return omega0;
-  const double quarter = 0.25 * k_pi / std::abs(dphi);  // a quarter fringe, in rad/s
+  const double omega0 = shot.input.omega_ref_rad_s;
+  const double quarter = quarter_fringe(model, theta, shot.input, omega0);
+  if (!(quarter > 0)) return omega0;
   double omega = omega0;
   for (int it = 0; it < 30; ++it) {
-    const double f = p_at(omega) - shot.probability;
-    const double slope = (p_at(omega + h) - p_at(omega - h)) / (2 * h);
+    ShotInput in = shot.input;
+    in.omega_ref_rad_s = omega;
+    const double f = model.probability(theta, in) - shot.probability;
+    const double slope = probability_slope(model, theta, shot.input, omega);
     if (!(std::abs(slope) > 0)) break;
     const double step = std::clamp(-f / slope, -quarter, quarter);
     omega += step;
@@ -40,20 +71,9 @@ double recover_rate(const SensorModel& model, const ModelParams<double>& theta, 
 }
 
 bool rate_is_determined(const SensorModel& model, const ModelParams<double>& theta, const Shot& shot, double omega) {
-  ShotInput in = shot.input;
-  const double h = 1e-7;
-  auto slope = [&](double w) {
-    in.omega_ref_rad_s = w + h;
-    const double up = model.probability(theta, in);
-    in.omega_ref_rad_s = w - h;
-    return std::abs(up - model.probability(theta, in)) / (2 * h);
-  };
-  in.omega_ref_rad_s = omega + h;
-  const double phi_plus = model.phase_rad(theta, in);
-  in.omega_ref_rad_s = omega - h;
-  const double dphi = std::abs(model.phase_rad(theta, in) - phi_plus) / (2 * h);
-  if (!(dphi > 0)) return false;
-  const double quarter = 0.25 * k_pi / dphi;
+  const double quarter = quarter_fringe(model, theta, shot.input, omega);
+  if (!(quarter > 0)) return false;
+  auto slope = [&](double w) { return std::abs(probability_slope(model, theta, shot.input, w)); };
   const double here = slope(omega);
   return here >= 0.5 * std::max({here, slope(omega - quarter), slope(omega + quarter)});
 }
@@ -65,9 +85,7 @@ Result<ShotOrientationMonteCarlo> shot_orientation_monte_carlo(const Trajectory&
   const SensorModel model(sc.sensor);
   ShotOrientationMonteCarlo mc;
   for (int run = 0; run < runs; ++run) {
-    Scenario s = sc;
-    s.noise.seed = sc.noise.seed + static_cast<std::uint64_t>(run);
-    auto m = simulate_measurements(traj, s);
+    auto m = shots_of_run(traj, sc, run);
     if (!m) return tl::unexpected(m.error());
     if (m->shots.size() < 2) return fail(Errc::invalid_argument, "orientation: fewer than 2 shots on this trajectory");
     // Angle = sum of rate x cycle over the shots (the AI samples its rate once a cycle); the
@@ -95,15 +113,15 @@ Result<ShotOrientationMonteCarlo> shot_orientation_monte_carlo(const Trajectory&
     o.improvement_pct = o.rms_uncalibrated_rad > 0 ? 100.0 * (1.0 - o.rms_calibrated_rad / o.rms_uncalibrated_rad) : 0.0;
     mc.runs.push_back(o);
   }
-  const double n = static_cast<double>(mc.runs.size());
+  std::vector<double> gains, cal, unc;
   for (const auto& o : mc.runs) {
-    mc.mean_improvement_pct += o.improvement_pct / n;
-    mc.mean_rms_calibrated_rad += o.rms_calibrated_rad / n;
-    mc.mean_rms_uncalibrated_rad += o.rms_uncalibrated_rad / n;
+    gains.push_back(o.improvement_pct);
+    cal.push_back(o.rms_calibrated_rad);
+    unc.push_back(o.rms_uncalibrated_rad);
   }
-  double ss = 0;
-  for (const auto& o : mc.runs) ss += (o.improvement_pct - mc.mean_improvement_pct) * (o.improvement_pct - mc.mean_improvement_pct);
-  mc.sd_improvement_pct = mc.runs.size() > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
+  std::tie(mc.mean_improvement_pct, mc.sd_improvement_pct) = mean_and_sd(gains);
+  mc.mean_rms_calibrated_rad = mean_and_sd(cal).first;
+  mc.mean_rms_uncalibrated_rad = mean_and_sd(unc).first;
   return mc;
 }
 
@@ -152,12 +170,10 @@ Result<ThreeAxisMonteCarlo> three_axis_monte_carlo(const Trajectory& traj, const
   const auto truth_att = integrate_attitude(traj.t_s, traj.omega_rad_s);
   ThreeAxisMonteCarlo mc;
   for (int run = 0; run < runs; ++run) {
-    Scenario s = sc;
-    s.noise.seed = sc.noise.seed + static_cast<std::uint64_t>(run);
-    auto m = simulate_measurements(traj, s);
+    auto m = shots_of_run(traj, sc, run);
     if (!m) return tl::unexpected(m.error());
     if (m->shots.empty()) return fail(Errc::invalid_argument, "orientation: no shot on this trajectory");
-    const Trajectory gyro = with_gyro_errors(traj, arw, walk, s.noise.seed + 7777);
+    const Trajectory gyro = with_gyro_errors(traj, arw, walk, sc.noise.seed + static_cast<std::uint64_t>(run) + 7777);
     // Per cycle, the along-axis correction: AI rate minus the gyro's mean over the sequence.
     auto fused = [&](const ModelParams<double>& theta) {
       std::vector<Eigen::Vector3d> w = gyro.omega_rad_s;
@@ -200,10 +216,7 @@ Result<ThreeAxisMonteCarlo> three_axis_monte_carlo(const Trajectory& traj, const
     const double unc = axis_rms(r.ai_uncalibrated);
     gains.push_back(unc > 0 ? 100.0 * (1.0 - axis_rms(r.ai_calibrated) / unc) : 0.0);
   }
-  for (double g : gains) mc.mean_improvement_pct += g / N;
-  double ss = 0;
-  for (double g : gains) ss += (g - mc.mean_improvement_pct) * (g - mc.mean_improvement_pct);
-  mc.sd_improvement_pct = gains.size() > 1 ? std::sqrt(ss / (N - 1)) : 0.0;
+  std::tie(mc.mean_improvement_pct, mc.sd_improvement_pct) = mean_and_sd(gains);
   return mc;
 }
 
