@@ -106,7 +106,16 @@ def killed(tool, work, path=None):
         proc.wait()
     if proc.returncode != -signal.SIGKILL:
         return [f"the tool ended with {proc.returncode} before it was killed"], ""
-    with h5py.File(path, "r") as f:
+    # The writer never closed the file, so its superblock still says "open for writing": a
+    # plain open is refused, pointing at h5clear, and an SWMR-read open (what h5py documents
+    # for a file a writer left) reads it.
+    try:
+        h5py.File(path, "r").close()
+        return ["a plain open of a file its writer never closed succeeded; the writer is not in SWMR mode"], ""
+    except OSError as e:
+        if "h5clear" not in str(e):
+            return [f"a plain open failed without pointing at h5clear: {e}"], ""
+    with h5py.File(path, "r", libver="latest", swmr=True) as f:
         n = f["sequence"].shape[0]
         if n < last:
             return [f"{n} frames in the file, {last} were reported written before the kill"], ""
@@ -119,8 +128,17 @@ def resumed(tool, work):
     errors, what = killed(tool, work, path)
     if errors:
         return errors, what
-    with h5py.File(path, "r+") as f:
+    # A resume to the frames already there finishes the file (no rows cut, the writing mark
+    # cleared); h5py then opens it for writing and appends rows no frame filled, which the next
+    # resume must cut.
+    with h5py.File(path, "r", libver="latest", swmr=True) as f:
         n = f["sequence"].shape[0]
+    r = subprocess.run([tool, "resume", path, str(n), str(PIXELS)], capture_output=True, text=True)
+    if r.returncode != 0 or f"continued after {n} frames, 0 rows cut" not in r.stdout:
+        return [f"resume to {n} frames said ({r.returncode}) {r.stdout.strip()!r} {r.stderr.strip()!r}"], ""
+    with h5py.File(path, "r+") as f:
+        if f["sequence"].shape[0] != n:
+            return [f"the finished file has {f['sequence'].shape[0]} frames, expected {n}"], ""
         for name, grow in (("spectra", 3), ("raw", 3), ("sequence", 2), ("timestamps_s", 2)):
             f[name].resize(n + grow, axis=0)
     total = n + 200

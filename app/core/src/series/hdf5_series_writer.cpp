@@ -1,6 +1,9 @@
 // The HDF5 series writer (layout in series_writer.hpp). Frames are collected in contiguous
 // block buffers; each block is one hyperslab write per dataset followed by H5Fflush, so
-// between blocks the file on disk is complete and the library holds nothing unwritten.
+// between blocks the file on disk is complete and the library holds nothing unwritten. The
+// file is written in SWMR mode: within a flush the library writes what a pointer names before
+// the pointer, so a kill in the middle of one still leaves a file that opens, holding every
+// frame of the blocks before (docs/files.md, "Series files after a kill").
 //
 // A full disk must not cost the frames already written. HDF5 rewrites its superblock (which
 // records the end of the file) in place at offset 0, so a flush that runs out of space after
@@ -87,7 +90,8 @@ class Hdf5SeriesWriter final : public SeriesWriter {
 
   // Creates the file and its datasets (holding the library lock).
   Result<void> create(const SeriesMetadata& meta) {
-    file_ = h5::Id(H5Fcreate(path_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT));
+    h5::Id fapl = h5::series_fapl();
+    file_ = h5::Id(H5Fcreate(path_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.get()));
     if (!file_.valid()) return tl::unexpected(h5::error(path_, "cannot create the series file"));
     created_ = true;
     const auto px = static_cast<hsize_t>(pixels_);
@@ -117,7 +121,8 @@ class Hdf5SeriesWriter final : public SeriesWriter {
     if (ok) ok = write_string_attr(spectra_.get(), "units", "counts");
     if (ok) ok = write_string_attr(t_ds_.get(), "units", "s since start_time_utc");
     if (!ok) return tl::unexpected(h5::error(path_, "cannot write the series metadata"));
-    if (H5Fflush(file_.get(), H5F_SCOPE_LOCAL) < 0) return tl::unexpected(h5::error(path_, "cannot flush"));
+    // Every object exists now; from here on only the datasets grow, in SWMR order.
+    if (H5Fstart_swmr_write(file_.get()) < 0) return tl::unexpected(h5::error(path_, "cannot start SWMR writing"));
     update_size();
     return {};
   }
@@ -130,7 +135,17 @@ class Hdf5SeriesWriter final : public SeriesWriter {
     auto refuse = [&](const std::string& why) {
       return fail(Errc::parse_error, fmt::format("{}: cannot continue the series: {}{}", path_.string(), why, k_continue_hint));
     };
-    file_ = h5::Id(H5Fopen(path_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+    // A killed writer left the "open for writing" mark, and a superblock whose recorded end
+    // may precede the last chunks it wrote (inside the space reserved for them): clear the
+    // mark and move the end to the file's end, as `h5clear -s --increment=0` would.
+    h5::Id fapl = h5::series_fapl(true);
+    file_ = h5::Id(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl.get()));
+    if (!file_.valid()) {
+      H5Eclear2(H5E_DEFAULT);
+      file_ = h5::Id(H5Fopen(path_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));  // an older-format file
+    }
+    if (file_.valid() && H5Fincrement_filesize(file_.get(), 0) < 0)
+      return tl::unexpected(h5::error(path_, "cannot continue the series: cannot set the end of the file"));
     if (!file_.valid()) {
       Error e = h5::error(path_, "cannot continue the series: HDF5 cannot open the file");
       e.message += k_continue_hint;
@@ -185,11 +200,7 @@ class Hdf5SeriesWriter final : public SeriesWriter {
           return tl::unexpected(h5::error(path_, "cannot continue the series: cannot read /sequence and /timestamps_s"));
       }
     }
-    // Unwritten rows read as the fill value 0, so a row that does not follow its predecessor
-    // (or a non-finite time) marks where complete frames end.
-    std::size_t keep = 0;
-    while (keep < seq.size() && std::isfinite(t[keep]) && (keep == 0 || (seq[keep] > seq[keep - 1] && t[keep] >= t[keep - 1])))
-      ++keep;
+    const std::size_t keep = h5::complete_rows(seq, t);
     if (keep != longest) {
       for (hid_t ds : {spectra_.get(), raw_ds_.get(), seq_ds_.get(), t_ds_.get()}) {
         if (ds < 0) continue;
@@ -199,6 +210,8 @@ class Hdf5SeriesWriter final : public SeriesWriter {
       }
       if (H5Fflush(f, H5F_SCOPE_LOCAL) < 0) return tl::unexpected(h5::error(path_, "cannot continue the series: flush"));
     }
+    // A file of the older format (superblock before version 3) continues without SWMR.
+    if (H5Fstart_swmr_write(f) < 0) H5Eclear2(H5E_DEFAULT);
     base_ = keep;
     next_seq_ = keep > 0 ? seq[keep - 1] + 1 : 0;
     continuation_ = SeriesContinuation{keep, longest - keep, in_file.start_time_utc, keep > 0 ? t[keep - 1] : 0.0};

@@ -3,6 +3,8 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace ramanbench::core::series::h5 {
@@ -58,6 +60,54 @@ std::optional<std::array<hsize_t, 2>> dims_of(hid_t dataset) {
   const int rank = H5Sget_simple_extent_ndims(space.get());
   if (rank < 1 || rank > 2 || H5Sget_simple_extent_dims(space.get(), d.data(), nullptr) < 0) return std::nullopt;
   return d;
+}
+
+Id series_fapl(bool clear_status_flags) {
+  Id fapl(H5Pcreate(H5P_FILE_ACCESS));
+  if (!fapl.valid() || H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST) < 0) return Id();
+  if (clear_status_flags) {
+    // A property of the file-access class that h5clear sets; it has no setter of its own.
+    hbool_t clear = true;
+    if (H5Pset(fapl.get(), "clear_status_flags", &clear) < 0) return Id();
+  }
+  return fapl;
+}
+
+Id open_for_reading(const std::filesystem::path& path, bool* unclosed) {
+  if (unclosed) *unclosed = false;
+  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  if (file.valid()) return file;
+  Id fapl = series_fapl();
+  Id swmr(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl.get()));
+  if (!swmr.valid()) {
+    // Report why the plain open failed, not the SWMR retry.
+    H5Eclear2(H5E_DEFAULT);
+    (void)Id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    return Id();
+  }
+  H5Eclear2(H5E_DEFAULT);
+  if (unclosed) *unclosed = true;
+  return swmr;
+}
+
+bool read_rows(hid_t dataset, hid_t mem_type, hsize_t rows, hsize_t cols, void* out) {
+  if (rows == 0) return true;
+  Id space(H5Dget_space(dataset));
+  const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.get()) : -1;
+  if (rank < 1 || rank > 2) return false;
+  const std::array<hsize_t, 2> start{0, 0};
+  const std::array<hsize_t, 2> count{rows, cols};
+  Id mem(H5Screate_simple(rank, count.data(), nullptr));
+  return mem.valid() && H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) >= 0 &&
+         H5Dread(dataset, mem_type, mem.get(), space.get(), H5P_DEFAULT, out) >= 0;
+}
+
+std::size_t complete_rows(const std::vector<std::uint64_t>& seq, const std::vector<double>& t_s) {
+  const std::size_t n = std::min(seq.size(), t_s.size());
+  std::size_t keep = 0;
+  while (keep < n && std::isfinite(t_s[keep]) && (keep == 0 || (seq[keep] > seq[keep - 1] && t_s[keep] >= t_s[keep - 1])))
+    ++keep;
+  return keep;
 }
 
 namespace {

@@ -12,6 +12,8 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
+#include <cstdint>
 
 #include "ramanbench/spectra/error.hpp"
 
@@ -56,6 +58,25 @@ std::optional<std::string> read_string_attr(hid_t obj, const char* name);
 std::optional<double> read_double_attr(hid_t obj, const char* name);
 // Dimensions of a dataset (rank 1 or 2; a missing second dimension is 1).
 std::optional<std::array<hsize_t, 2>> dims_of(hid_t dataset);
+
+// File access for series files: the newest file format, which single-writer/multiple-reader
+// (SWMR) mode needs. SWMR orders the metadata writes of each flush (a chunk index before the
+// object header naming it), so a writer killed at any point leaves a file that opens and holds
+// its complete rows. Such a file keeps the superblock's "open for writing" mark: it opens for
+// SWMR reading, or for writing with `clear_status_flags` (what `h5clear -s` does).
+Id series_fapl(bool clear_status_flags = false);
+
+// Opens a series file for reading: plainly, or, when a writer was killed before it closed the
+// file (`*unclosed` is then set), for SWMR reading.
+Id open_for_reading(const std::filesystem::path& path, bool* unclosed = nullptr);
+
+// Rows [0, rows) of a rank-1 or rank-2 dataset of `cols` columns into `out`.
+bool read_rows(hid_t dataset, hid_t mem_type, hsize_t rows, hsize_t cols, void* out);
+
+// How many leading rows are complete frames. Rows a kill left unwritten read as the fill
+// value 0, so a row whose sequence number does not rise, or whose time is not finite or
+// goes back, marks where the complete frames end.
+std::size_t complete_rows(const std::vector<std::uint64_t>& seq, const std::vector<double>& t_s);
 
 // "PATH: WHAT: <the system's or the library's reason>", from the current error stack.
 Error error(const std::filesystem::path& path, std::string_view what, Errc code = Errc::io_error);
