@@ -10,14 +10,8 @@ list(REMOVE_ITEM _cli_src ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 add_library(ramanbench_cli STATIC ${_cli_src})
 target_include_directories(ramanbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ramanbench_cli
-  PUBLIC ramanbench::core ramanbench::spectra CLI11::CLI11 spdlog::spdlog
-  PRIVATE ramanbench_options)
-target_link_libraries(ramanbench_cli PUBLIC ramanbench::calibration)
-target_link_libraries(ramanbench_cli PRIVATE ramanbench::platform)
-if(TARGET ramanbench_instruments)
-  target_link_libraries(ramanbench_cli PRIVATE ramanbench::instruments nlohmann_json::nlohmann_json)
-endif()
-target_link_libraries(ramanbench_cli PRIVATE ramanbench::instruments)
+  PUBLIC ramanbench::core ramanbench::spectra ramanbench::calibration CLI11::CLI11 spdlog::spdlog
+  PRIVATE ramanbench_options ramanbench::platform ramanbench::instruments nlohmann_json::nlohmann_json)
 
 add_executable(ramanbench cli/main.cpp)
 target_link_libraries(ramanbench PRIVATE ramanbench_cli ramanbench_options)

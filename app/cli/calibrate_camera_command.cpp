@@ -9,7 +9,7 @@
 #include "cli/commands.hpp"
 #include "cli/paths.hpp"
 #include "ramanbench/instruments/camera_spectrometer.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/formats.hpp"
 #include "ramanbench/spectra/reference_standards.hpp"
 

@@ -10,7 +10,8 @@
 #include "cli/calibration_plots.hpp"
 #include "cli/commands.hpp"
 #include "ramanbench/calibration/report.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/calibration/result_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::cli {
 namespace {
@@ -34,7 +35,7 @@ int run_calibrate(const CalibrateArgs& a) {
     return report_error("calibrate", ok.error().message);
   const cal::CascadeResult result = cal::run_cascade(*m, *sc);
   const cal::CalibrationReport rep = cal::make_report(result, *m, *sc);
-  if (auto w = write_file_atomic(a.out, cal::report_json(rep)); !w) return report_error("calibrate", w.error().message);
+  if (auto w = cal::write_result(a.out, rep); !w) return report_error("calibrate", w.error().message);
   if (!a.plots.empty()) {
     auto p = write_calibration_plots(a.plots, result, rep, *sc);
     if (!p) return report_error("calibrate", p.error().message);

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "ramanbench/calibration/report.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::cli {
 

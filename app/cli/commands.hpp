@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::instruments {
 class TraceSink;

@@ -16,6 +16,7 @@
 #include "cli/paths.hpp"
 #include "ramanbench/calibration/cascade.hpp"
 #include "ramanbench/calibration/report.hpp"
+#include "ramanbench/calibration/result_file.hpp"
 #include "ramanbench/calibration/scenario.hpp"
 #include "ramanbench/calibration/sil.hpp"
 #include "ramanbench/calibration/trajectory.hpp"
@@ -23,7 +24,7 @@
 #include "ramanbench/core/signal_guard.hpp"
 #include "ramanbench/core/sweep/sweep_report.hpp"
 #include "ramanbench/instruments/modbus_sim_server.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/version.hpp"
 
 namespace ramanbench::cli {
@@ -59,7 +60,7 @@ Result<CalibrationStep> run_calibration(const fs::path& out) {
     return tl::unexpected(w.error());
   const cal::CascadeResult result = cal::run_cascade(*shots, *sc);
   CalibrationStep step{cal::make_report(result, *shots, *sc), dir / "R.json", {}};
-  if (auto w = write_file_atomic(step.result_json, cal::report_json(step.report)); !w) return tl::unexpected(w.error());
+  if (auto w = cal::write_result(step.result_json, step.report); !w) return tl::unexpected(w.error());
   auto plots = write_calibration_plots(dir, result, step.report, *sc);
   if (!plots) return tl::unexpected(plots.error());
   step.plots = *plots;

@@ -11,7 +11,7 @@
 #include "ramanbench/calibration/ins_trajectory_csv.hpp"
 #include "ramanbench/calibration/raw_log_reader.hpp"
 #include "ramanbench/calibration/trajectory.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::cli {
 namespace {
@@ -41,7 +41,7 @@ void print_stats(const ins::InsRun& run) {
 }
 
 // With a truth record there is nothing to estimate: the trajectory is what a perfect IMU
-// would have measured along it (calibration.md section 6, truth option), for simulate-ai.
+// would have measured along it (docs/calibration.md, "A trajectory from a truth attitude"), for simulate-ai.
 int run_truth_command(const InsArgs& a) {
   namespace cal = calibration;
   auto nav = cal::read_truth_nav(a.truth);

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "ramanbench/calibration/ins_outage_eval.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::cli {
 

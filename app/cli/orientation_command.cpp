@@ -1,6 +1,6 @@
 // `ramanbench orientation --trajectory TRAJ.csv|truth.nav --scenario S.toml --result R.json
 // [--plots DIR] [--out FILE.csv]`: the paper's orientation-accuracy evaluation
-// (calibration.md 5.9). The AI rate along the scenario's axis is modelled from the
+// (docs/calibration.md, "Orientation accuracy"). The AI rate along the scenario's axis is modelled from the
 // trajectory with the scenario's true scale error and bias (what simulate-ai used); it is
 // integrated with the nominal parameters and with the ones `calibrate` wrote to R.json, and
 // both angles are compared with the reference: the integrated reference rate (the
@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <fmt/core.h>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
@@ -24,9 +23,10 @@
 #include "ramanbench/calibration/earth_model.hpp"
 #include "ramanbench/calibration/orientation_eval.hpp"
 #include "ramanbench/calibration/orientation_shots.hpp"
+#include "ramanbench/calibration/result_file.hpp"
 #include "ramanbench/calibration/scenario.hpp"
 #include "ramanbench/calibration/trajectory.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::cli {
 namespace {
@@ -58,56 +58,30 @@ struct CalibratedAxis {
   bool converged = false;
 };
 
-Result<double> json_number(const nlohmann::json& j, std::initializer_list<const char*> keys, const std::string& file) {
-  const nlohmann::json* node = &j;
-  std::string dotted;
-  for (const char* k : keys) {
-    dotted += dotted.empty() ? k : fmt::format(".{}", k);
-    if (!node->is_object() || !node->contains(k))
-      return fail(Errc::parse_error, fmt::format("{}: missing key '{}'", file, dotted));
-    node = &(*node)[k];
-  }
-  if (!node->is_number() || !std::isfinite(node->get<double>()))
-    return fail(Errc::parse_error, fmt::format("{}: key '{}' is not a finite number", file, dotted));
-  return node->get<double>();
-}
-
-Result<CalibratedAxis> read_result_json(const std::string& path) {
-  auto text = read_file(path);
-  if (!text) return tl::unexpected(text.error());
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(*text);
-  } catch (const nlohmann::json::exception& e) {
-    return fail(Errc::parse_error, fmt::format("{}: not JSON: {}", path, e.what()));
-  }
-  if (!j.is_object()) return fail(Errc::parse_error, fmt::format("{}: not a calibration result (no JSON object)", path));
-  CalibratedAxis a;
-  auto eps = json_number(j, {"eps_k", "value"}, path);
-  if (!eps) return tl::unexpected(eps.error());
-  auto eps_s = json_number(j, {"eps_k", "sigma"}, path);
-  if (!eps_s) return tl::unexpected(eps_s.error());
-  auto b = json_number(j, {"bias_rad_s", "value"}, path);
-  if (!b) return tl::unexpected(b.error());
-  auto b_s = json_number(j, {"bias_rad_s", "sigma"}, path);
-  if (!b_s) return tl::unexpected(b_s.error());
-  auto pk = json_number(j, {"parameters", "k_eff_per_m", "prior", "value"}, path);
+// The parts of R.json this command uses; errors name the file and the first missing key.
+Result<CalibratedAxis> read_calibrated_axis(const std::string& path) {
+  auto r = cal::read_result(path);
+  if (!r) return tl::unexpected(r.error());
+  if (!r->eps_k) return tl::unexpected(r->missing_key("eps_k"));
+  if (!r->bias_rad_s) return tl::unexpected(r->missing_key("bias_rad_s"));
+  auto pk = r->parameter_prior("k_eff_per_m");
   if (!pk) return tl::unexpected(pk.error());
-  auto pb = json_number(j, {"parameters", "bias_rad_s", "prior", "value"}, path);
+  auto pb = r->parameter_prior("bias_rad_s");
   if (!pb) return tl::unexpected(pb.error());
-  if (!j.contains("geometry") || !j["geometry"].is_string())
-    return fail(Errc::parse_error, fmt::format("{}: missing key 'geometry'", path));
-  if (1.0 + *eps <= 0) return fail(Errc::parse_error, fmt::format("{}: eps_k.value {} is not above -1", path, *eps));
-  a.params = {*eps, *b};
-  a.eps_sigma = *eps_s;
-  a.bias_sigma_rad_s = *b_s;
+  if (!r->geometry) return tl::unexpected(r->missing_key("geometry"));
+  const double eps = r->eps_k->value;
+  if (1.0 + eps <= 0) return fail(Errc::parse_error, fmt::format("{}: eps_k.value {} is not above -1", path, eps));
+  CalibratedAxis a;
+  a.params = {eps, r->bias_rad_s->value};
+  a.eps_sigma = r->eps_k->sigma;
+  a.bias_sigma_rad_s = r->bias_rad_s->sigma;
   a.prior_k_eff_per_m = *pk;
   a.prior_bias_rad_s = *pb;
-  a.geometry = j["geometry"].get<std::string>();
-  a.converged = j.value("converged", false);
+  a.geometry = *r->geometry;
+  a.converged = r->converged;
   std::array<double, 12> values{};
   for (std::size_t i = 0; i < cal::k_parameter_names.size(); ++i) {
-    auto v = json_number(j, {"parameters", std::string(cal::k_parameter_names[i]).c_str(), "value"}, path);
+    auto v = r->parameter_value(cal::k_parameter_names[i]);
     if (!v) {
       a.all_values_missing = v.error().message;
       return a;
@@ -242,7 +216,7 @@ int run_orientation(const OrientationArgs& a) {
   if (!sc) return report_error(cmd, sc.error().message);
   if (!sc->truth)
     return report_error(cmd, fmt::format("{}: needs a [truth] table (the true scale error and bias)", a.scenario));
-  auto res = read_result_json(a.result);
+  auto res = read_calibrated_axis(a.result);
   if (!res) return report_error(cmd, res.error().message);
   if (auto ok = check_result_matches(*res, *sc, a.result, a.scenario); !ok) return report_error(cmd, ok.error().message);
   auto ref = read_reference(a.trajectory);

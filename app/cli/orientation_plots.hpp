@@ -9,7 +9,7 @@
 #include <string>
 
 #include "ramanbench/calibration/orientation_eval.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::cli {
 

@@ -315,7 +315,7 @@ void add_process_command(CLI::App& root, CommandRun& run) {
   cmd->add_option("--p", a->p, "asls asymmetry p in (0, 1)");
   cmd->add_option("--max-iter", a->max_iter, "Maximum iterations");
   cmd->add_option("--tol", a->tol, "Convergence tolerance");
-  cmd->add_flag("--auto-lam", a->auto_lam, "Choose lambda by generalised cross-validation");
+  cmd->add_flag("--auto-lam", a->auto_lam, "Choose lambda by the L-curve (the corner of residual against roughness)");
   cmd->add_option("--half-window", a->half_window, "snip: maximum half window (default: automatic)");
   cmd->add_option("--poly-order", a->poly_order, "imodpoly: polynomial order");
   cmd->add_option("--prominence", a->prominence, "Peaks: minimum prominence");

@@ -9,7 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "ramanbench/calibration/sil.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::cli {
 namespace {

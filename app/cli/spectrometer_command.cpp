@@ -13,7 +13,7 @@
 #include "cli/commands.hpp"
 #include "ramanbench/instruments/sim_spectro_device.hpp"
 #include "ramanbench/instruments/spectrometer.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/instruments/usb_uri.hpp"
 #include "ramanbench/spectra/formats.hpp"
 #include "ramanbench/version.hpp"

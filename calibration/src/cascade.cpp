@@ -157,7 +157,8 @@ CascadeResult run_pass(const MeasurementSet& m, const Scenario& sc, double s0) {
         ekf1.symmetrise();
         ekf2.symmetrise();
       } else {
-        // calibration.md 5.5 as written: each filter treats the other's states as consider
+        // "consider" coupling (docs/calibration.md, "The cascade"): each filter treats the other's
+        // states as consider
         // parameters through R1 = R + H2 P2 H2^T and R2 = R + H1 P1 H1^T.
         ekf1.apply_scalar(rec.innovation, e1.H, U1, R + var2, rec.variance);
         ekf2.apply_scalar(rec.innovation, e2.H, U2, R + var1, rec.variance);

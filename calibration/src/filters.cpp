@@ -99,7 +99,7 @@ Propagation2 ekf2_propagation(const FilterConfig& f, double dt, double cycle_s, 
   out.qd = Vec2::Constant(f.process_noise * dt / cycle_s);
   // phi_L is always Gauss-Markov about its nominal, stationary at its prior sigma: a constant
   // phase offset and a rate bias give the same phase, and only phi_L's known mean separates
-  // them (calibration.md 5.3, tau = 10 s).
+  // them (docs/calibration.md, "EKF2: the AI parameters", tau = 10 s).
   out.phi[4] = std::exp(-dt / k_ekf2_tau_s[4]);
   out.qd[4] = laser_phase_sigma_rad * laser_phase_sigma_rad * (1.0 - out.phi[4] * out.phi[4]);
   return out;

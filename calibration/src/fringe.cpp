@@ -1,4 +1,4 @@
-// Path enumeration for the fringe of imperfect Raman pulses (calibration.md 3.5).
+// Path enumeration for the fringe of imperfect Raman pulses (docs/calibration.md, "Finite pulses and the path sum").
 #include "ramanbench/calibration/fringe.hpp"
 
 #include <cmath>

@@ -8,7 +8,7 @@
 #include <fmt/core.h>
 
 #include "ramanbench/calibration/earth_model.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::calibration::ins {
 namespace {

@@ -1,5 +1,6 @@
 // `key = value` reader for InsConfig (see ins_config.hpp).
 #include "ramanbench/calibration/ins_config.hpp"
+#include "ramanbench/base/text.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -12,12 +13,7 @@
 namespace ramanbench::calibration::ins {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  const auto a = s.find_first_not_of(" \t\r");
-  if (a == std::string_view::npos) return {};
-  const auto b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
+using base::trim;
 
 bool parse_number(std::string_view s, double& v) {
   s = trim(s);

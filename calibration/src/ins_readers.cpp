@@ -7,8 +7,8 @@
 
 #include "ramanbench/calibration/constants.hpp"
 #include "ramanbench/calibration/trajectory.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
-#include "text_util.hpp"
+#include "ramanbench/base/atomic_file.hpp"
+#include "ramanbench/base/text.hpp"
 
 namespace ramanbench::calibration {
 
@@ -27,12 +27,12 @@ long days_from_civil(int y, int m, int d) {
 
 Result<std::vector<double>> numbers(std::string_view line, std::size_t need, std::string_view name,
                                     std::size_t line_no) {
-  const auto fields = detail::split_whitespace(line);
+  const auto fields = base::split_blanks(line);
   if (fields.size() < need)
     return fail(Errc::parse_error, fmt::format("{}:{}: {} fields, need {}", name, line_no, fields.size(), need));
   std::vector<double> v(fields.size());
   for (std::size_t i = 0; i < fields.size(); ++i) {
-    const auto x = detail::parse_finite(fields[i]);
+    const auto x = base::parse_finite(fields[i]);
     if (!x)
       return fail(Errc::parse_error, fmt::format("{}:{}: field {}: not a finite number: '{}'", name, line_no, i + 1,
                                                  fields[i]));
@@ -66,9 +66,9 @@ Result<Trajectory> read_drive0708_imu(const std::filesystem::path& path) {
   const std::string name = path.string();
   const Eigen::Matrix3d c = drive0708_imu_to_body();
   Trajectory traj;
-  const auto lines = detail::split_lines(*text);
+  const auto lines = base::split_lines(*text);
   for (std::size_t ln = 0; ln < lines.size(); ++ln) {
-    const auto line = detail::trim(lines[ln]);
+    const auto line = base::trim(lines[ln].text);
     if (line.empty() || line.front() == '#') continue;
     auto v = numbers(line, 7, name, ln + 1);
     if (!v) return tl::unexpected(v.error());
@@ -85,11 +85,11 @@ Result<std::vector<GnssEpoch>> read_rtk_pos(const std::filesystem::path& path) {
   if (!text) return tl::unexpected(text.error());
   const std::string name = path.string();
   std::vector<GnssEpoch> out;
-  const auto lines = detail::split_lines(*text);
+  const auto lines = base::split_lines(*text);
   for (std::size_t ln = 0; ln < lines.size(); ++ln) {
-    const auto line = detail::trim(lines[ln]);
+    const auto line = base::trim(lines[ln].text);
     if (line.empty() || line.front() == '%') continue;
-    const auto fields = detail::split_whitespace(line);
+    const auto fields = base::split_blanks(line);
     int y = 0, mo = 0, d = 0, h = 0, mi = 0;
     double s = 0;
     if (fields.size() < 2 || std::sscanf(std::string(fields[0]).c_str(), "%d/%d/%d", &y, &mo, &d) != 3 ||
@@ -121,9 +121,9 @@ Result<std::vector<NavTruth>> read_truth_nav(const std::filesystem::path& path) 
   if (!text) return tl::unexpected(text.error());
   const std::string name = path.string();
   std::vector<NavTruth> out;
-  const auto lines = detail::split_lines(*text);
+  const auto lines = base::split_lines(*text);
   for (std::size_t ln = 0; ln < lines.size(); ++ln) {
-    const auto line = detail::trim(lines[ln]);
+    const auto line = base::trim(lines[ln].text);
     if (line.empty() || line.front() == '#' || line.front() == '%') continue;
     auto v = numbers(line, 11, name, ln + 1);
     if (!v) return tl::unexpected(v.error());

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <fmt/core.h>
 
-#include "ramanbench/spectra/atomic_file.hpp"
-#include "text_util.hpp"
+#include "ramanbench/base/atomic_file.hpp"
+#include "ramanbench/base/text.hpp"
 
 namespace ramanbench::calibration {
 
@@ -33,9 +33,9 @@ Result<MeasurementSet> parse_measurements_csv(std::string_view text, std::string
   bool have_sensor = false, have_header = false;
   std::array<std::size_t, 7> idx{};
   std::size_t ncols = 0;
-  const auto lines = detail::split_lines(text);
+  const auto lines = base::split_lines(text);
   for (std::size_t ln = 0; ln < lines.size(); ++ln) {
-    const auto line = detail::trim(lines[ln]);
+    const auto line = base::trim(lines[ln].text);
     if (line.empty()) continue;
     if (line.front() == '#') {
       char geo[32] = {};
@@ -48,7 +48,7 @@ Result<MeasurementSet> parse_measurements_csv(std::string_view text, std::string
       }
       continue;
     }
-    const auto fields = detail::split_on(line, ',');
+    const auto fields = base::split_on(line, ',');
     if (!have_header) {
       for (std::size_t c = 0; c < k_columns.size(); ++c) {
         bool found = false;
@@ -64,7 +64,7 @@ Result<MeasurementSet> parse_measurements_csv(std::string_view text, std::string
       return fail(Errc::parse_error, fmt::format("{}:{}: {} fields, the header has {}", name, ln + 1, fields.size(), ncols));
     std::array<double, 7> v{};
     for (std::size_t c = 0; c < 7; ++c) {
-      const auto x = detail::parse_finite(fields[idx[c]]);
+      const auto x = base::parse_finite(fields[idx[c]]);
       if (!x)
         return fail(Errc::parse_error, fmt::format("{}:{}: column '{}': not a finite number: '{}'", name, ln + 1,
                                                    k_columns[c], fields[idx[c]]));

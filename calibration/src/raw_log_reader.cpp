@@ -9,7 +9,7 @@
 #include <fstream>
 #include <zlib.h>
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::calibration::ins {
 namespace {

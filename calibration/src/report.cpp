@@ -155,7 +155,7 @@ CalibrationReport make_report(const CascadeResult& r, const MeasurementSet& m, c
   // The read-out noise the shots showed: the assumption times the estimated scale.
   const double phase_noise =
       r.noise_scale * std::sqrt(measurement_variance(sc.filter.assumed_noise, 0.5)) / std::max(0.5 * c_eff, 1e-6);
-  // "Nominal" is the Rb-87 D2 k_eff (calibration.md 5.8: S(k_hat)/S(k_nom) = 1 + eps_k_hat),
+  // "Nominal" is the Rb-87 D2 k_eff (docs/calibration.md, "Sensitivity": S(k_hat)/S(k_nom) = 1 + eps_k_hat),
   // not the scenario's prior, so a run that lands far from D2 shows it in the ratio.
   const double k_nom = k_nominal_k_eff_per_m;
   sr.mach_zehnder = sensitivity_of(Geometry::mach_zehnder, k_nom, rep.k_eff_per_m.value, rep.k_eff_per_m.sigma, sr.T_s,

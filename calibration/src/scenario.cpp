@@ -8,7 +8,7 @@
 #include <toml++/toml.h>
 #include <Eigen/Geometry>
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::calibration {
 

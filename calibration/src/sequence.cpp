@@ -1,4 +1,4 @@
-// Pulse sequences and their moment sums (calibration.md 3.1).
+// Pulse sequences and their moment sums (docs/calibration.md, "Pulse sequences and moment sums").
 #include "ramanbench/calibration/sequence.hpp"
 
 #include <cmath>

@@ -6,8 +6,8 @@
 #include <array>
 #include <fmt/core.h>
 
-#include "ramanbench/spectra/atomic_file.hpp"
-#include "text_util.hpp"
+#include "ramanbench/base/atomic_file.hpp"
+#include "ramanbench/base/text.hpp"
 
 namespace ramanbench::calibration {
 
@@ -39,13 +39,13 @@ Result<void> check_times(const std::vector<double>& t, std::string_view name, co
 }  // namespace
 
 Result<Trajectory> parse_trajectory_csv(std::string_view text, std::string_view name, TrajectoryCheck check) {
-  const auto lines = detail::split_lines(text);
+  const auto lines = base::split_lines(text);
   std::size_t header_line = 0;
   while (header_line < lines.size() &&
-         (detail::trim(lines[header_line]).empty() || detail::trim(lines[header_line]).front() == '#'))
+         (base::trim(lines[header_line].text).empty() || base::trim(lines[header_line].text).front() == '#'))
     ++header_line;
   if (header_line == lines.size()) return fail(Errc::parse_error, fmt::format("{}: no header row", name));
-  const auto header = detail::split_on(lines[header_line], ',');
+  const auto header = base::split_on(lines[header_line].text, ',');
   auto find = [&](std::string_view col) -> int {
     for (std::size_t i = 0; i < header.size(); ++i)
       if (header[i] == col) return static_cast<int>(i);
@@ -66,15 +66,15 @@ Result<Trajectory> parse_trajectory_csv(std::string_view text, std::string_view 
   Trajectory traj;
   std::vector<std::size_t> line_numbers;
   for (std::size_t ln = header_line + 1; ln < lines.size(); ++ln) {
-    const auto raw = detail::trim(lines[ln]);
+    const auto raw = base::trim(lines[ln].text);
     if (raw.empty() || raw.front() == '#') continue;
-    const auto fields = detail::split_on(raw, ',');
+    const auto fields = base::split_on(raw, ',');
     if (fields.size() != header.size())
       return fail(Errc::parse_error, fmt::format("{}:{}: {} fields, the header has {}", name, ln + 1, fields.size(),
                                                  header.size()));
     std::array<double, 7> v{};
     for (std::size_t c = 0; c < 7; ++c) {
-      const auto x = detail::parse_finite(fields[static_cast<std::size_t>(idx[c])]);
+      const auto x = base::parse_finite(fields[static_cast<std::size_t>(idx[c])]);
       if (!x)
         return fail(Errc::parse_error, fmt::format("{}:{}: column '{}': not a finite number: '{}'", name, ln + 1,
                                                    k_required[c], fields[static_cast<std::size_t>(idx[c])]));
@@ -86,7 +86,7 @@ Result<Trajectory> parse_trajectory_csv(std::string_view text, std::string_view 
     if (has_att) {
       Eigen::Vector3d r;
       for (std::size_t c = 0; c < 3; ++c) {
-        const auto x = detail::parse_finite(fields[static_cast<std::size_t>(att[c])]);
+        const auto x = base::parse_finite(fields[static_cast<std::size_t>(att[c])]);
         if (!x)
           return fail(Errc::parse_error, fmt::format("{}:{}: column '{}': not a finite number", name, ln + 1,
                                                      k_attitude[c]));

@@ -1,5 +1,5 @@
-// A trajectory from a truth attitude and velocity (KF-GINS truth.nav; calibration.md 6,
-// truth option): resample to a uniform step, differentiate, and rebuild what a perfect IMU
+// A trajectory from a truth attitude and velocity (KF-GINS truth.nav; docs/calibration.md,
+// "A trajectory from a truth attitude"): resample to a uniform step, differentiate, and rebuild what a perfect IMU
 // would have measured: omega_ib^b = omega_nb^b + C_n^b (omega_ie^n + omega_en^n) and
 // f^b = C_n^b (dv^n/dt + (2 omega_ie^n + omega_en^n) x v^n - g^n).
 #include <cmath>

@@ -1,6 +1,6 @@
 // The EKF core: the scalar path equals the textbook update and the LDLT vector path, the
 // Joseph form keeps P symmetric, gating leaves the state alone, hybrid propagation matches
-// the exact discretisation, chi-square bounds match calibration.md section 4, and a linear
+// the exact discretisation, chi-square bounds match docs/calibration.md, "Consistency and gating", and a linear
 // Monte Carlo gives NEES and NIS inside them.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The path-sum fringe against calibration.md 3.5's unit-test vectors, the Rabi formula and
+// The path-sum fringe against the vectors of docs/calibration.md, "Finite pulses and the path sum", the Rabi formula and
 // the resonance contrast formula; the butterfly's ideal limit.
 #include <gtest/gtest.h>
 

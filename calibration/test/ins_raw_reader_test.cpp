@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include "ramanbench/calibration/raw_log_reader.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/test_support.hpp"
 
 namespace ramanbench::calibration::ins {

@@ -44,7 +44,7 @@ TEST(OrientationEval, UncalibratedErrorIsTheClosedForm) {
   }
   EXPECT_NEAR(c->rms_calibrated_rad, 0.0, 1e-12);
   EXPECT_NEAR(c->improvement_pct, 100.0, 1e-6);
-  // The error budget of calibration.md C2: the bias alone gives b * 353 s = 0.35 mrad.
+  // The error budget of C2 (docs/calibration.md, "The paper's claims"): the bias alone gives b * 353 s = 0.35 mrad.
   EXPECT_NEAR(c->uncalibrated_rad.back() - ref.back(), 1e-4 * (ref.back() - ref[0]) + 1e-6 * 353, 1e-12);
   EXPECT_GT(c->max_uncalibrated_rad, 1e-6 * 353 - 1e-4 * std::abs(ref.back() - ref[0]));
 }

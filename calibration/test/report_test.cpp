@@ -1,5 +1,5 @@
 // The report: wavelength from k_eff, the plausibility rule, the sensitivity ratios of
-// calibration.md 5.8, and R.json carrying every field the issue lists.
+// docs/calibration.md, "Sensitivity", and R.json carrying every field the issue lists.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -21,7 +21,7 @@ TEST(Report, PlausibilityRule) {
   const auto paper = judge_wavelength(1100.0, 11423973.0 / k_nominal_k_eff_per_m - 1, 1e-6, f);
   EXPECT_FALSE(paper.plausible);
   EXPECT_NE(paper.reason.find("-29"), std::string::npos) << paper.reason;          // 29 % below D2
-  EXPECT_NE(paper.reason.find("111.7 THz red"), std::string::npos) << paper.reason;  // calibration.md C5
+  EXPECT_NE(paper.reason.find("111.7 THz red"), std::string::npos) << paper.reason;  // C5, docs/calibration.md, "The paper's claims"
   EXPECT_FALSE(judge_wavelength(780.5, 2e-4, 1e-6, f).plausible);
 }
 
@@ -34,7 +34,7 @@ TEST(Report, SensitivityRatios) {
   EXPECT_NEAR(mz.inertial_rad.ratio, 0.71, 1e-12);
   EXPECT_NEAR(bf.rate_rad_per_rad_s.ratio, 0.71, 1e-12);
   EXPECT_NEAR(bf.inertial_rad.ratio, 0.71, 1e-12);
-  // calibration.md 3.7 at T = 100 ms: 9.66e4 and 7.90e4 rad per rad/s, noise 7.3e-9 / 9.0e-9.
+  // docs/calibration.md, "Scale factors and rate noise", at T = 100 ms: 9.66e4 and 7.90e4 rad per rad/s, noise 7.3e-9 / 9.0e-9.
   EXPECT_NEAR(mz.rate_rad_per_rad_s.nominal, 9.66e4, 0.01e4);
   EXPECT_NEAR(bf.rate_rad_per_rad_s.nominal, 7.90e4, 0.01e4);
   EXPECT_NEAR(mz.rate_noise_rad_s_per_sqrt_hz.nominal, 7.3e-9, 0.05e-9);

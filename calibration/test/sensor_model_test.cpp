@@ -1,4 +1,4 @@
-// Phase terms checked by integrating synthetic trajectories (calibration.md 3.2), the
+// Phase terms checked by integrating synthetic trajectories (docs/calibration.md, "Interferometer phase"), the
 // read-out convention, and the filters' Jacobians against central differences.
 #include <gtest/gtest.h>
 
@@ -78,7 +78,7 @@ TEST(SensorModel, SagnacScaleFactors) {
               2 * k * 0.3 * T * T * omega + k * omega * omega * 0.3 * T * T * T, 1e-9);
   EXPECT_NEAR(SensorModel(bf).phase_rad(p, in_bf),
               0.5 * k * 9.81 * T * T * T * omega - 0.25 * k * omega * omega * 0.3 * T * T * T, 1e-9);
-  // calibration.md 3.7: 2.42e4 and 9.87e3 rad per rad/s at T = 50 ms, v = 0.3 m/s.
+  // docs/calibration.md, "Scale factors and rate noise": 2.42e4 and 9.87e3 rad per rad/s at T = 50 ms, v = 0.3 m/s.
   EXPECT_NEAR(SensorModel::rate_scale_factor(Geometry::mach_zehnder, k, T, 0.3, 9.80665), 2.42e4, 0.01e4);
   EXPECT_NEAR(SensorModel::rate_scale_factor(Geometry::butterfly, k, T, 0.3, 9.80665), 9.87e3, 0.01e3);
 }

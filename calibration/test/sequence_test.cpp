@@ -1,4 +1,4 @@
-// Pulse weights and moment sums against calibration.md 3.1's table.
+// Pulse weights and moment sums against the table of docs/calibration.md, "Pulse sequences and moment sums".
 #include <gtest/gtest.h>
 
 #include "ramanbench/calibration/sequence.hpp"

@@ -11,7 +11,7 @@ using namespace ramanbench::calibration;
 
 namespace {
 Trajectory wiggle(double seconds) {
-  // calibration.md 5.10's check run: a 2e-3 rad/s rate wiggle of 20 s period, 100 Hz.
+  // The check run of docs/calibration.md, "Validation": a 2e-3 rad/s rate wiggle of 20 s period, 100 Hz.
   Trajectory t;
   for (int i = 0; i <= static_cast<int>(seconds * 100); ++i) {
     const double ts = 0.01 * i;

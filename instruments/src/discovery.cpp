@@ -12,7 +12,7 @@
 #include "ramanbench/instruments/power_meter_hid.hpp"
 #include "ramanbench/instruments/usb_transport.hpp"
 #include "ramanbench/instruments/wasatch_model.hpp"
-#include "ramanbench/spectra/config_table.hpp"
+#include "ramanbench/base/config_table.hpp"
 
 namespace ramanbench::instruments {
 namespace {

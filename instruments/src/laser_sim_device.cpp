@@ -1,4 +1,4 @@
-// The RBL-1 laser model: registers, state machine (§3.6), watchdog and physics.
+// The RBL-1 laser model: registers, state machine (docs/protocols.md, "RBL-1 state machine"), watchdog and physics.
 #include "ramanbench/instruments/laser_sim_device.hpp"
 
 #include <algorithm>

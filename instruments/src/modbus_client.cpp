@@ -1,5 +1,5 @@
 // ModbusClient over libmodbus (TCP and RTU). Error recovery stays MODBUS_ERROR_RECOVERY_NONE
-// (§3.8): recovery is the driver's job, with deadlines, never libmodbus's endless LINK mode.
+// (docs/protocols.md, "Modbus failure policy"): recovery is the driver's job, with deadlines, never libmodbus's endless LINK mode.
 #include <fmt/core.h>
 #include <modbus.h>
 

@@ -26,7 +26,7 @@ ModbusLaser::ModbusLaser(std::unique_ptr<ModbusClient> client, DeviceProfile pro
 ModbusLaser::~ModbusLaser() { disconnect(); }
 
 Result<void> ModbusLaser::connect() {
-  // The link counts as lost only after three consecutive timeouts (instruments.md §3.8), so a
+  // The link counts as lost only after three consecutive timeouts (docs/protocols.md, "Modbus failure policy"), so a
   // first exchange that times out (a server still starting, a loaded host) closes the link,
   // reopens it and tries again rather than failing the connect.
   Result<void> last;

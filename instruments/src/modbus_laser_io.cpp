@@ -1,4 +1,4 @@
-// The Modbus laser driver's transactions and its failure policy (instruments.md §3.8).
+// The Modbus laser driver's transactions and its failure policy (docs/protocols.md, "Modbus failure policy").
 #include <fmt/core.h>
 
 #include <cmath>
@@ -138,7 +138,7 @@ Result<double> ModbusLaser::read_signal(const SignalMap& s) {
   return decode_signal(s, w->data());
 }
 
-// A write whose reply timed out has unknown effect: re-read before deciding (§3.8).
+// A write whose reply timed out has unknown effect: re-read before deciding (docs/protocols.md, "Modbus failure policy").
 Result<void> ModbusLaser::write_signal(const SignalMap& s, double value) {
   if (options_.observe_only) return fail(Errc::safety, fmt::format("{}: {}: observe-only connection does not write", options_.name, s.where()));
   auto words = encode_signal(s, value);

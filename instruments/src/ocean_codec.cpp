@@ -1,5 +1,5 @@
 // OOI byte layouts (frames, EEPROM slot replies) and the dark / nonlinearity corrections of
-// instruments.md §1.4-1.5, independent of any transport.
+// docs/protocols.md, "Ocean frames and corrections", independent of any transport.
 #include <charconv>
 #include <cmath>
 

@@ -1,4 +1,4 @@
-// The OOI model table (instruments.md §1.1, §1.5, §1.6). Trigger numbering is per model.
+// The OOI model table (docs/protocols.md, "Ocean models and endpoints"). Trigger numbering is per model.
 #include "ramanbench/instruments/ocean_model.hpp"
 
 #include <array>

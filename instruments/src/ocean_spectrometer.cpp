@@ -28,7 +28,7 @@ Result<void> OceanSpectrometer::send(std::span<const std::uint8_t> bytes) {
 }
 
 Result<std::vector<std::uint8_t>> OceanSpectrometer::read_reply(std::size_t expected) {
-  // Replies are read with exactly wMaxPacketSize (never a hard-coded size, §1.7).
+  // Replies are read with exactly wMaxPacketSize (never a hard-coded size; docs/protocols.md, "USB packet sizes").
   std::vector<std::uint8_t> buf(std::max<std::size_t>(usb_->max_packet_size(model_.reply_ep), expected));
   auto r = usb_->bulk_in(model_.reply_ep, buf, UsbTimeout(1000));
   if (!r) return tl::unexpected(to_error(r.error(), identity_.model + " reply"));
@@ -208,7 +208,8 @@ Result<std::vector<std::uint16_t>> OceanSpectrometer::good_frame() {
     drain();
     if (bad_in_a_row >= 3) {
       if (recovered) return fail(Errc::device, identity_.model + ": 3 consecutive bad frames after recovery: " + f.error().message);
-      // §1.4 / §7.3: three bad frames in a row -> reopen, re-initialise, re-apply settings.
+      // docs/protocols.md, "Ocean frames and corrections": three bad frames in a row -> reopen,
+      // re-initialise, re-apply settings.
       if (auto r = reconnect(); !r) return tl::unexpected(r.error());
       recovered = true;
       bad_in_a_row = 0;
@@ -219,7 +220,7 @@ Result<std::vector<std::uint16_t>> OceanSpectrometer::good_frame() {
 Result<SpectrumFrame> OceanSpectrometer::acquire(const AcquireOptions& options, std::stop_token stop) {
   if (!usb_) return fail(Errc::not_found, identity_.model + ": not connected (reconnect first)");
   // After any settings change, one exposure is thrown away: it may have started under the old
-  // settings (§7.4).
+  // settings (docs/protocols.md, "Throwaway frames after a settings change").
   if (exposed_generation_ != generation_) {
     if (stop.stop_requested()) return fail(Errc::cancelled, "acquisition cancelled");
     auto f = good_frame();

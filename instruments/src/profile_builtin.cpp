@@ -6,7 +6,7 @@ namespace ramanbench::instruments {
 
 std::string_view builtin_rbl1_profile_text() {
   static constexpr std::string_view k_text = R"RBL1(
-# RamanBench Modbus laser register map RBL-1 (instruments.md §3), as a device profile.
+# RamanBench Modbus laser register map RBL-1 (docs/protocols.md, "The RBL-1 register map"), as a device profile.
 # Addresses are zero-based PDU addresses; 32-bit values are two registers, high word first.
 # fc: 1/5 coils, 3/6/16 holding registers (6 or 16 is the write function), 4 input registers.
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "ramanbench/spectra/config_table.hpp"
+#include "ramanbench/base/config_table.hpp"
 
 namespace ramanbench::instruments {
 namespace {

@@ -12,7 +12,7 @@
 #include "ramanbench/instruments/usb_trace.hpp"
 #include "ramanbench/instruments/usb_uri.hpp"
 #include "ramanbench/instruments/wasatch_spectrometer.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::instruments {
 namespace {

@@ -56,7 +56,7 @@ std::string unbracket_host(std::string_view host) {
 
 namespace {
 
-// RFC 6761 §6.3: "localhost" and names under it are loopback without asking a resolver. A
+// RFC 6761, section 6.3: "localhost" and names under it are loopback without asking a resolver. A
 // system with no /etc/hosts (a fresh chroot, a minimal container) would otherwise send the
 // name to DNS, which may not answer it, or answer with somebody else's address.
 bool is_localhost_name(std::string_view node) {

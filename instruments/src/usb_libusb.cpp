@@ -1,5 +1,5 @@
 // The real USB transport over libusb-1.0 — the only file that includes <libusb.h>.
-// Packet sizes come from the descriptors (instruments.md §1.7); a stalled bulk endpoint is
+// Packet sizes come from the descriptors (docs/protocols.md, "USB packet sizes"); a stalled bulk endpoint is
 // cleared so the next transfer can proceed.
 #include <libusb.h>
 

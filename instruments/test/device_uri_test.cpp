@@ -1,4 +1,4 @@
-// Device URI parsing: the forms DESIGN.md names, and bad input.
+// Device URI parsing: the forms docs/protocols.md, "Device URIs" names, and bad input.
 #include <gtest/gtest.h>
 
 #include "ramanbench/instruments/device_uri.hpp"

@@ -1,5 +1,5 @@
 // The RBL-1 model on a manual clock: state machine, watchdog after exactly the timeout,
-// interlock, over-temperature, register rules (§3).
+// interlock, over-temperature, register rules (docs/protocols.md, "The RBL-1 register map").
 #include <gtest/gtest.h>
 
 #include "ramanbench/instruments/laser_sim_device.hpp"

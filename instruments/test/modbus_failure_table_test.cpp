@@ -1,5 +1,6 @@
 // Level 2: the real libmodbus against the RBL-1 server over loopback TCP (ephemeral port)
-// and over openpty (RTU). One test per row of the §6.4 failure table, each checking what
+// and over openpty (RTU). One test per row of the failure table (docs/protocols.md,
+// "Failure table"), each checking what
 // the driver's policy makes of it; the laser ends off in every case.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The PWR-SEN codec against the vendor's published byte layout (instruments.md §4.1):
+// The PWR-SEN codec against the vendor's published byte layout (docs/protocols.md, "PWR-SEN power meter"):
 // byte-exact requests with the 0x00 report-ID prefix, reply parsing tables including
 // garbage, and the dBm -> mW conversion.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // The LDP-200 profile through the same Modbus driver, against a plain register bank that
-// holds the values a real LDP-200 would report (instruments.md §3.7): state enum, shutter,
+// holds the values a real LDP-200 would report (docs/protocols.md, "Device profiles"): state enum, shutter,
 // fault enum and bit fields, "ARMED = Off with no fault", power in percent refused as mW.
 #include <gtest/gtest.h>
 

@@ -60,7 +60,7 @@ TEST(Profile, CodecHighWordFirst) {
   const SignalMap& wl = *p->find("wavelength_setpoint");
   auto w = encode_signal(wl, 785.0);
   ASSERT_TRUE(w);
-  EXPECT_EQ((*w)[0], 0x000B);  // 785 000 pm -> [0x000B, 0xFA68] (§3.1)
+  EXPECT_EQ((*w)[0], 0x000B);  // 785 000 pm -> [0x000B, 0xFA68] (docs/protocols.md, "The RBL-1 register map")
   EXPECT_EQ((*w)[1], 0xFA68);
   EXPECT_DOUBLE_EQ(decode_signal(wl, w->data()), 785.0);
   const SignalMap& tec = *p->find("tec_setpoint");

@@ -12,7 +12,7 @@
 #include "banded_kernels.hpp"
 #include "banded_partitioned.hpp"
 #include "banded_reference.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::spectra::detail {
 

@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "csv_header.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/text_format.hpp"
 
 namespace ramanbench::spectra {

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "stage_checks.hpp"
+#include "ramanbench/base/statistics.hpp"
 
 namespace ramanbench::spectra {
 
@@ -13,15 +14,7 @@ namespace {
 
 constexpr std::string_view kStage = "despike";
 
-double median_of(std::vector<double> v) {
-  const std::size_t n = v.size();
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(n / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  const double hi = *mid;
-  if (n % 2 == 1) return hi;
-  const double lo = *std::max_element(v.begin(), mid);
-  return 0.5 * (lo + hi);
-}
+using base::median;
 
 struct Scores {
   std::vector<double> z;  // z[j-1]: step into pixel j
@@ -33,10 +26,10 @@ Scores score_differences(std::span<const double> y) {
   const std::size_t n = y.size();
   std::vector<double> dy(n - 1);
   for (std::size_t j = 1; j < n; ++j) dy[j - 1] = y[j] - y[j - 1];
-  const double med = median_of(dy);
+  const double med = median(dy);
   std::vector<double> dev(dy.size());
   for (std::size_t k = 0; k < dy.size(); ++k) dev[k] = std::abs(dy[k] - med);
-  const double mad = median_of(std::move(dev));
+  const double mad = median(std::move(dev));
   s.z.assign(dy.size(), 0.0);
   if (mad > 0) {
     for (std::size_t k = 0; k < dy.size(); ++k) s.z[k] = 0.6745 * (dy[k] - med) / mad;

@@ -6,17 +6,14 @@
 #include <fmt/format.h>
 
 #include "jcamp_detail.hpp"
+#include "ramanbench/base/text.hpp"
 
 namespace ramanbench::spectra::jcamp {
 namespace {
 
 bool is_blank(char c) { return c == ' ' || c == '\t'; }
 
-std::string_view trim_blanks(std::string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
-}
+std::string_view trim_blanks(std::string_view s) { return base::trim(s, base::k_blanks); }
 
 // Splits on \n, \r\n and a lone \r; strips comments and trailing blanks.
 std::vector<TextLine> split_lines(std::string_view text) {

@@ -9,7 +9,7 @@
 #include <map>
 
 #include "jcamp_detail.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/jcamp_format.hpp"
 
 namespace ramanbench::spectra {

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "jcamp_detail.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/jcamp_format.hpp"
 
 namespace ramanbench::spectra {

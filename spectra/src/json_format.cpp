@@ -3,7 +3,7 @@
 
 #include <fmt/format.h>
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::spectra {
 namespace {

@@ -1,5 +1,6 @@
 // Flat text fields <-> Metadata, used by the CSV header and JCAMP-DX labels.
 #include "ramanbench/spectra/metadata_fields.hpp"
+#include "ramanbench/base/text.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -9,13 +10,7 @@
 namespace ramanbench::spectra {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r' || s.front() == '\n'))
-    s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '\n'))
-    s.remove_suffix(1);
-  return s;
-}
+std::string_view trim(std::string_view s) { return base::trim(s, " \t\r\n"); }
 
 Result<double> number(std::string_view key, std::string_view value) {
   auto v = parse_double(value);

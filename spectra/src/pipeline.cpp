@@ -172,7 +172,7 @@ std::string describe_baseline(const BaselineStage& b, const BaselineResult& r) {
     case BaselineMethod::imodpoly: params = fmt::format("poly_order={}", b.imodpoly.poly_order); break;
     case BaselineMethod::none: break;
     default:
-      params = fmt::format("lam={}{}", format_double(r.lam), b.auto_lam ? " (GCV)" : "");
+      params = fmt::format("lam={}{}", format_double(r.lam), b.auto_lam ? " (L-curve)" : "");
       if (b.p && b.method == BaselineMethod::asls) params += fmt::format(" p={}", format_double(*b.p));
   }
   return fmt::format("baseline: {} {} ({} iterations, {})", to_string(b.method), params, r.iterations,

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::spectra::xcal_detail {
 

@@ -8,15 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "reference_io.hpp"
+#include "ramanbench/base/text.hpp"
 
 namespace ramanbench::spectra {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
+using base::trim;
 
 // Splits one CSV record; double quotes protect commas ("" is a literal quote).
 std::vector<std::string> split_csv(std::string_view line) {

@@ -7,7 +7,7 @@
 #include <span>
 #include <string_view>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::spectra::detail {
 

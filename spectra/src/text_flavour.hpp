@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 #include "ramanbench/spectra/metadata_fields.hpp"
 #include "text_syntax.hpp"
 

@@ -47,24 +47,7 @@ std::string_view unquote(std::string_view cell) {
 
 std::vector<Line> split_lines(std::string_view text) {
   if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
-  std::vector<Line> lines;
-  lines.reserve(text.size() / 16 + 1);
-  std::size_t start = 0;
-  std::size_t number = 1;
-  while (start < text.size()) {
-    std::size_t end = start;
-    while (end < text.size() && text[end] != '\n' && text[end] != '\r') ++end;
-    lines.push_back({text.substr(start, end - start), number++});
-    if (end >= text.size()) break;
-    start = end + ((text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n') ? 2 : 1);
-  }
-  return lines;
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
+  return base::split_lines(text);
 }
 
 std::string lower(std::string_view s) {

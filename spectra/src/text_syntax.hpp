@@ -9,19 +9,18 @@
 #include <string_view>
 #include <vector>
 
+#include "ramanbench/base/text.hpp"
+
 namespace ramanbench::spectra::text {
 
-struct Line {
-  std::string_view text;  // without its line end
-  std::size_t number = 0;  // 1-based, as editors count
-};
+using base::Line;
 
-// Splits at LF, CRLF and lone CR (old Mac exports); drops a UTF-8 byte-order mark.
+// base::split_lines after dropping a UTF-8 byte-order mark.
 std::vector<Line> split_lines(std::string_view text);
 
 // Blanks are space, tab, CR, LF, VT and FF: a superset of what apply_field trims, so that
 // values this reader hands on survive a write/read cycle unchanged.
-std::string_view trim(std::string_view s);
+inline std::string_view trim(std::string_view s) { return base::trim(s, base::k_white_space); }
 std::string lower(std::string_view s);
 bool iequals(std::string_view a, std::string_view b);
 bool istarts_with(std::string_view s, std::string_view prefix);

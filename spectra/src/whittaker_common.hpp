@@ -11,7 +11,7 @@
 
 #include "banded_system.hpp"
 #include "ramanbench/spectra/baseline_result.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 #include "ramanbench/spectra/whittaker.hpp"
 
 namespace ramanbench::spectra::detail {

@@ -2,20 +2,13 @@
 #include "xaxis_match.hpp"
 
 #include "xaxis_peaks.hpp"
+#include "ramanbench/base/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace ramanbench::spectra::xcal_detail {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  double m = *mid;
-  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), mid));
-  return m;
-}
 
 double robust_sigma(const std::vector<double>& v) {
   if (v.size() < 2) return 0;

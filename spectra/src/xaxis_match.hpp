@@ -5,6 +5,7 @@
 #include <span>
 #include <vector>
 
+#include "ramanbench/base/statistics.hpp"
 #include "ramanbench/spectra/reference_standards.hpp"
 
 namespace ramanbench::spectra::xcal_detail {
@@ -15,7 +16,7 @@ struct Reference {
   bool blended = false;  // several list entries closer than the resolution, merged
 };
 
-double median(std::vector<double> v);
+using base::median;
 // 1.4826 x median absolute deviation about the median; 0 for fewer than two values.
 double robust_sigma(const std::vector<double>& v);
 

@@ -1,6 +1,7 @@
 // Private peak locator: local maxima, topographic prominence, local linear baseline and a
 // Gaussian (log-parabola) centre fit over the upper part of each peak.
 #include "xaxis_peaks.hpp"
+#include "ramanbench/base/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,14 +9,7 @@
 namespace ramanbench::spectra::xcal_detail {
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  double m = *mid;
-  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), mid));
-  return m;
-}
+using base::median;
 
 // Local maxima (the middle sample of a flat top), as scipy's find_peaks defines them.
 std::vector<std::size_t> local_maxima(std::span<const double> y) {

@@ -1,7 +1,7 @@
 // JSON spectrum files and sidecars: exact round trip, clear errors.
 #include <gtest/gtest.h>
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/json_format.hpp"
 #include "ramanbench/test_support.hpp"
 

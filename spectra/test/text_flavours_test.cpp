@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/text_format.hpp"
 #include "ramanbench/test_support.hpp"
 

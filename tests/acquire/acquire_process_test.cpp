@@ -23,7 +23,7 @@
 #include "ramanbench/core/batch/summary.hpp"
 #include "ramanbench/core/series/series_writer.hpp"
 #include "ramanbench/instruments/modbus_client.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/formats.hpp"
 #include "ramanbench/test_support.hpp"
 

@@ -1,4 +1,4 @@
-// Calibration-engine benchmarks (calibration.md section 8): one EKF1 and one EKF2 predict +
+// Calibration-engine benchmarks (docs/calibration.md, "Speed"): one EKF1 and one EKF2 predict +
 // scalar update, one h2 evaluation, the central-difference EKF2 baseline re-measured here,
 // and the whole cascade over the 300 s drive_0708 trajectory (30 000 IMU steps, 600 shots).
 #include <benchmark/benchmark.h>

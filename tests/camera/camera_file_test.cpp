@@ -9,7 +9,7 @@
 #include "camera_test_support.hpp"
 #include "ramanbench/instruments/camera_discovery.hpp"
 #include "ramanbench/instruments/spectrometer.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/test_support.hpp"
 
 using namespace ramanbench;

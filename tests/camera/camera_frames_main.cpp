@@ -9,7 +9,7 @@
 
 #include "ramanbench/instruments/camera_sim.hpp"
 #include "ramanbench/base/assets.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 using namespace ramanbench;
 using namespace ramanbench::instruments;

@@ -10,3 +10,6 @@ set_tests_properties(ci.missing_fails_in_ci PROPERTIES ENVIRONMENT "CI=true")
 expect_exit_test(ci.missing_skips_outside_ci $<TARGET_FILE:ramanbench_missing_probe_test> ci 60 0
                  OUTPUT "missing: the probe tool .*\\[  SKIPPED \\] MissingProbe.ToolThatIsNotThere")
 set_tests_properties(ci.missing_skips_outside_ci PROPERTIES ENVIRONMENT "CI=false")
+# Code and docs cite the project's own docs/ by heading, never the design inputs outside it.
+add_test(NAME ci.doc_citations COMMAND ${RAMANBENCH_PYTHON3} ${CMAKE_SOURCE_DIR}/tests/ci/check_doc_citations.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(ci.doc_citations PROPERTIES LABELS ci)

@@ -1,22 +1,9 @@
 # The command line is a public interface: these tests run the real binary and check exit
-# codes and messages (DESIGN.md: usage errors are one line and exit code 2).
+# codes and messages (docs/cli.md, "Exit codes": usage errors are one line and exit code 2).
 
+include(${CMAKE_SOURCE_DIR}/tests/cli/expect_exit_test.cmake)
 function(cli_test name exit)
-  cmake_parse_arguments(ARG "" "STDOUT;STDERR;MAX_LINES" "COMMAND" ${ARGN})
-  set(_args -DEXIT=${exit})
-  if(DEFINED ARG_STDOUT)
-    list(APPEND _args "-DSTDOUT_MATCH=${ARG_STDOUT}")
-  endif()
-  if(DEFINED ARG_STDERR)
-    list(APPEND _args "-DSTDERR_MATCH=${ARG_STDERR}")
-  endif()
-  if(DEFINED ARG_MAX_LINES)
-    list(APPEND _args -DSTDERR_MAX_LINES=${ARG_MAX_LINES})
-  endif()
-  string(REPLACE ";" "|" _argv "${ARG_COMMAND}")
-  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:ramanbench> "-DARGV=${_argv}" ${_args}
-           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
-  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+  expect_exit_test(cli.${name} $<TARGET_FILE:ramanbench> cli 1500 ${exit} ${ARGN})
 endfunction()
 
 set(_data ${CMAKE_SOURCE_DIR}/assets/demo/polystyrene_enlighten.csv)

@@ -1,16 +1,11 @@
 # Runs a command and checks its exit code (EXIT), that stdout/stderr/both match the regular
 # expressions STDOUT_MATCH / STDERR_MATCH / OUTPUT_MATCH when given, and that stderr has at most
-# STDERR_MAX_LINES lines when given (usage errors are one line). The command is EXE with ARGV,
-# or CMD; arguments are joined by '|' because a ';' inside one add_test argument does not
+# STDERR_MAX_LINES lines when given (usage errors are one line). The command is CMD, its
+# arguments joined by '|' because a ';' inside one add_test argument does not
 # reach a -P script intact. Shared by every command-line test folder; ctest's own
 # PASS_REGULAR_EXPRESSION is never used, because it ignores the exit code (a sanitizer report at
 # exit would pass).
-if(DEFINED CMD)
-  string(REPLACE "|" ";" command "${CMD}")
-else()
-  string(REPLACE "|" ";" argv "${ARGV}")
-  set(command ${EXE} ${argv})
-endif()
+string(REPLACE "|" ";" command "${CMD}")
 execute_process(COMMAND ${command} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc STREQUAL "${EXIT}")
   message(FATAL_ERROR "exit code ${rc}, expected ${EXIT}\nstdout: ${out}\nstderr: ${err}")

@@ -22,7 +22,7 @@ target_link_libraries(ramanbench_gui_power_meter_panel_test PRIVATE ramanbench_g
 target_include_directories(ramanbench_gui_power_meter_panel_test PRIVATE ${CMAKE_SOURCE_DIR}/app/core/test)
 gtest_discover_tests(ramanbench_gui_power_meter_panel_test PROPERTIES LABELS gui_headless DISCOVERY_TIMEOUT 60)
 
-# app/gui must not include driver headers, GLFW or GL (DESIGN.md, gui.md §6).
+# app/gui must not include driver headers, GLFW or GL (docs/gui.md, "The no-blocking rule").
 add_test(NAME gui.source_check
          COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_SOURCE_DIR}/app/gui -P ${CMAKE_CURRENT_SOURCE_DIR}/source_check.cmake)
 set_tests_properties(gui.source_check PROPERTIES LABELS gui_headless)

@@ -1,4 +1,4 @@
-// The no-blocking rule (gui.md §6) over DeviceBench, the real device workers: with a
+// The no-blocking rule (docs/gui.md, "The no-blocking rule") over DeviceBench, the real device workers: with a
 // spectrometer whose acquisition hangs for 10 s, the headless driver over the frame-loop steps
 // (lease, snapshot copy, UI, try-push) still advances 120 frames in well under a second and
 // Stop reaches the laser at once.

@@ -9,10 +9,8 @@ if(TARGET ramanbench)
                    OUTPUT "19\\.99[0-9]* mW \\(13\\.01 dBm\\).*13\\.01 dBm.*13\\.01 dBm")
   expect_exit_test(hid.cli.info $<TARGET_FILE:ramanbench> "hid;cli" 60 0 COMMAND power-meter --uri sim:power-meter info
                    OUTPUT "model: PWR-SEN-6GHS\\+.*profile: optical")
-  add_test(NAME hid.cli.bad_uri COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:ramanbench>
-           "-DARGV=power-meter|--uri|sim:power-meter?coupling=7|read" -DEXIT=1 -DSTDERR_MAX_LINES=1
-           "-DSTDERR_MATCH=coupling '7' is not a number" -P ${CMAKE_SOURCE_DIR}/tests/cli/expect_exit.cmake)
-  set_tests_properties(hid.cli.bad_uri PROPERTIES LABELS "hid;cli")
+  expect_exit_test(hid.cli.bad_uri $<TARGET_FILE:ramanbench> "hid;cli" 60 1 COMMAND power-meter --uri sim:power-meter?coupling=7 read
+                   MAX_LINES 1 STDERR "coupling '7' is not a number")
   expect_exit_test(hid.cli.devices $<TARGET_FILE:ramanbench> "hid;cli" 60 0 COMMAND devices
                    OUTPUT "HID power meters:.*sim:power-meter")
   # Firmware that pads with 0xFF or spaces where the notes have 0 (issue 15), and the trace.

@@ -1,20 +1,6 @@
 # `ramanbench ins` command-line tests: exit codes, one-line errors and a run on the shipped
-# drive 0708 excerpt. They run the real binary; with RAMANBENCH_INS_CLI_HARNESS=ON they run an
-# ins-only stand-in with the same error handling (for builds where ramanbench does not link).
-
-option(RAMANBENCH_INS_CLI_HARNESS "Run the ins CLI tests against an ins-only stand-in binary" OFF)
-if(RAMANBENCH_INS_CLI_HARNESS)
-  add_executable(ramanbench-ins-harness ins_cli_main.cpp)
-  target_link_libraries(ramanbench-ins-harness PRIVATE ramanbench_cli ramanbench_options)
-  # g++ 12 -O2 reports a potential null dereference inside CLI11/libstdc++ string code (the
-  # same warning stops app/cli/main.cpp here); it is not in this file's code.
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    set_source_files_properties(ins_cli_main.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
-  endif()
-  set(_exe $<TARGET_FILE:ramanbench-ins-harness>)
-else()
-  set(_exe $<TARGET_FILE:ramanbench>)
-endif()
+# drive 0708 excerpt, through the real binary.
+set(_exe $<TARGET_FILE:ramanbench>)
 
 set(_drive ${RAMANBENCH_SHARED_DIR}/data/ins/rtklibexplorer_drive0708)
 set(_imu ${_drive}/imu_drive0708_0-300s.txt)
@@ -67,7 +53,7 @@ if(EXISTS ${_raw}/imu_1934.csv.gz)
                --out ${_out}/x.csv MAX_LINES 1 STDERR "gnss_1934_sf.pos.gz: time-tag file .*gnss_1934_sf.pos.tag.gz not found")
 endif()
 
-# The orientation evaluation (calibration.md 5.9) on the shipped data, end to end:
+# The orientation evaluation (docs/calibration.md, "Orientation accuracy") on the shipped data, end to end:
 # ins -> simulate-ai -> calibrate -> orientation, for both shipped scenarios.
 set(_assets ${CMAKE_SOURCE_DIR}/assets)
 if(EXISTS ${_imu})

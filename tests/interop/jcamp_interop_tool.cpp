@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/jcamp_format.hpp"
 #include "ramanbench/spectra/metadata_fields.hpp"
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """A third-party RBL-1 server (pymodbus 3.0, Debian python3-pymodbus) for interop tests.
 
-Same register map as instruments.md section 3, with just enough behaviour for the driver:
+Same register map as docs/protocols.md, "The RBL-1 register map", with just enough behaviour for the driver:
 EMISSION_ENABLE = 1 with a power set-point > 0 makes STATE EMITTING and ACTUAL_POWER follow,
 0 makes it ARMED again. Listens on 127.0.0.1, port 0; prints the real port on stdout.
 """

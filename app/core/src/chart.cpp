@@ -9,7 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ramanbench/core/ticks.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::core {
 namespace {

@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "ramanbench/core/chart.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/jcamp_format.hpp"
 #include "ramanbench/spectra/json_format.hpp"
 #include "ramanbench/spectra/metadata_fields.hpp"

@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/test_support.hpp"
 
 using namespace ramanbench;

@@ -16,7 +16,7 @@
 #include "ramanbench/instruments/modbus_client.hpp"
 #include "ramanbench/instruments/modbus_sim_server.hpp"
 #include "ramanbench/instruments/spectrometer.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/formats.hpp"
 #include "ramanbench/test_support.hpp"
 

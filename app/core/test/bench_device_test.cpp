@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "bench_fixtures.hpp"
+#include "ramanbench/instruments/device_catalog.hpp"
 #include "ramanbench/core/bench/spectrum_processing.hpp"
 #include "ramanbench/spectra/spectrum.hpp"
 
@@ -338,10 +339,10 @@ TEST(DeviceBench, DiscoveryListsTheSimulatorsAndWhatIsAttached) {
   };
   EXPECT_TRUE(has("sim:laser"));
   EXPECT_TRUE(has("sim:wasatch-785?sample=polystyrene"));
-  EXPECT_EQ(bench::device_kind("sim:laser"), bench::DeviceKind::laser);
-  EXPECT_EQ(bench::device_kind("modbus-tcp://127.0.0.1:1502"), bench::DeviceKind::laser);
-  EXPECT_EQ(bench::device_kind("usb://2457:101e"), bench::DeviceKind::spectrometer);
-  EXPECT_EQ(bench::device_kind("sim:usb4000"), bench::DeviceKind::spectrometer);
+  EXPECT_EQ(ramanbench::instruments::classify_uri("sim:laser"), ramanbench::instruments::DeviceKind::laser);
+  EXPECT_EQ(ramanbench::instruments::classify_uri("modbus-tcp://127.0.0.1:1502"), ramanbench::instruments::DeviceKind::laser);
+  EXPECT_EQ(ramanbench::instruments::classify_uri("usb://2457:101e"), ramanbench::instruments::DeviceKind::spectrometer);
+  EXPECT_EQ(ramanbench::instruments::classify_uri("sim:usb4000"), ramanbench::instruments::DeviceKind::spectrometer);
 }
 
 TEST(DeviceBench, BatchPlanIsValidatedAndRunByThePlanRunnerWithTheBenchsInstrumentsReleased) {

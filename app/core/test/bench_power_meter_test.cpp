@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "bench_fixtures.hpp"
+#include "ramanbench/instruments/device_catalog.hpp"
 #include "ramanbench/instruments/power_meter_hid.hpp"
 #include "ramanbench/instruments/power_meter_sim.hpp"
 #include "ramanbench/spectra/formats.hpp"
@@ -216,9 +217,9 @@ TEST(DeviceBenchPowerMeter, AnUnopenableMeterFailsInOneLineAndNothingElse) {
   EXPECT_NE(m.error.find("coupling '7'"), std::string::npos) << m.error;
   EXPECT_EQ(m.error.find('\n'), std::string::npos);
   EXPECT_EQ(r.status().device.spectrometer.connection, core::Connection::connected);
-  EXPECT_EQ(bench::device_kind("hid://20ce:0011"), bench::DeviceKind::power_meter);
-  EXPECT_EQ(bench::device_kind("sim:power-meter?coupling=0.5"), bench::DeviceKind::power_meter);
-  EXPECT_EQ(bench::device_kind("sim:wasatch-785"), bench::DeviceKind::spectrometer);
+  EXPECT_EQ(ramanbench::instruments::classify_uri("hid://20ce:0011"), ramanbench::instruments::DeviceKind::power_meter);
+  EXPECT_EQ(ramanbench::instruments::classify_uri("sim:power-meter?coupling=0.5"), ramanbench::instruments::DeviceKind::power_meter);
+  EXPECT_EQ(ramanbench::instruments::classify_uri("sim:wasatch-785"), ramanbench::instruments::DeviceKind::spectrometer);
 }
 
 }  // namespace

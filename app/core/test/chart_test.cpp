@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "ramanbench/core/chart.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/test_support.hpp"
 
 using namespace ramanbench;

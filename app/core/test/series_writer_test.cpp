@@ -11,7 +11,7 @@
 #include <fstream>
 
 #include "ramanbench/core/series/series_writer.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/test_support.hpp"
 #include "series_support.hpp"
 

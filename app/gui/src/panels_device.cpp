@@ -72,6 +72,26 @@ void instruments_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   }
 }
 
+namespace {
+
+// When a laser connects, edit fields outside its ranges (persisted from another laser, or
+// the start-up values) take its set-points; values inside them are the operator's and stay.
+void fit_fields_to_laser(UiState& s, const core::LaserStatus& l) {
+  if (l.connection != core::Connection::connected) {
+    s.laser_fields_fitted = false;
+    return;
+  }
+  if (s.laser_fields_fitted) return;
+  s.laser_fields_fitted = true;
+  if (l.max_power_mw > 0 && !(s.power_mw >= 0 && static_cast<double>(s.power_mw) <= l.max_power_mw))
+    s.power_mw = static_cast<float>(l.power_setpoint_mw);
+  if (l.max_wavelength_nm > l.min_wavelength_nm &&
+      !(s.wavelength_nm >= l.min_wavelength_nm && s.wavelength_nm <= l.max_wavelength_nm))
+    s.wavelength_nm = l.wavelength_setpoint_nm;
+}
+
+}  // namespace
+
 void laser_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   const auto& l = in.device.laser;
   const LaserView v = laser_view(in.device);
@@ -82,6 +102,7 @@ void laser_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   indicator("Emission: ", v.emission_text.c_str(), v.emission_colour);
   track("laser/emission_state");
 
+  fit_fields_to_laser(s, l);
   ImGui::SetNextItemWidth(160);
   ImGui::InputDouble("Wavelength (nm)", &s.wavelength_nm, 0.1, 1.0, "%.3f");
   track("laser/wavelength");
@@ -97,8 +118,11 @@ void laser_panel(UiState& s, const core::UiInputs& in, Commands& out) {
     if (ImGui::CalcTextSize(at_sample.c_str()).x > ImGui::GetContentRegionAvail().x) ImGui::NewLine();
     track_text("laser/at_sample", at_sample);
   }
-  ImGui::Text("Actual: %.1f mW at %.3f nm   diode %.1f °C  TEC %.1f °C", l.actual_power_mw, l.actual_wavelength_nm,
-              l.diode_temperature_c, l.tec_temperature_c);
+  if (l.connection == core::Connection::connected)
+    ImGui::Text("Actual: %.1f mW at %.3f nm   diode %.1f °C  TEC %.1f °C", l.actual_power_mw, l.actual_wavelength_nm,
+                l.diode_temperature_c, l.tec_temperature_c);
+  else
+    ImGui::TextDisabled("Actual: - (no laser connected)");
   if (!l.has_watchdog && l.connection == core::Connection::connected)
     ImGui::TextColored(k_amber, "No device watchdog: only the host lease switches it off");
 

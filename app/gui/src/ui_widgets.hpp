@@ -20,7 +20,7 @@ inline const ImVec4 k_grey{0.60f, 0.62f, 0.66f, 1.0f};
 inline constexpr ImU32 k_banner_red = IM_COL32(200, 16, 16, 255);
 
 // A button that is tracked by name and reports a click; disabled with its reason shown
-// next to it (not only on hover), as gui.md §7 asks.
+// next to it (not only on hover), as docs/gui.md, "Laser indicators and the emission banner" asks.
 bool button(const char* label, const char* track_name, bool enabled = true, const char* reason = nullptr,
             ImVec2 size = {0, 0});
 bool input_text(const char* label, std::string& value, const char* track_name);

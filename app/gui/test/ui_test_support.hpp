@@ -35,6 +35,12 @@ inline core::StatusSnapshot connected_status() {
   st.device.laser.connection = core::Connection::connected;
   st.device.laser.state = core::LaserState::off;
   st.device.laser.interlock = core::InterlockState::closed;
+  // What a connected RBL-1 reports.
+  st.device.laser.max_power_mw = 500;
+  st.device.laser.min_wavelength_nm = 770;
+  st.device.laser.max_wavelength_nm = 800;
+  st.device.laser.wavelength_setpoint_nm = st.device.laser.actual_wavelength_nm = 785;
+  st.device.laser.diode_temperature_c = st.device.laser.tec_temperature_c = 25;
   st.device.spectrometer.connection = core::Connection::connected;
   return st;
 }

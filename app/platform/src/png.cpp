@@ -4,7 +4,7 @@
 #include <string>
 
 #include "ramanbench/platform/window.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::platform {
 

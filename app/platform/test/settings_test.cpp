@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "ramanbench/platform/settings.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/test_support.hpp"
 
 namespace gui = ramanbench::gui;

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "ramanbench/spectra/atomic_file.hpp"
-#include "ramanbench/spectra/config_table.hpp"
+#include "ramanbench/base/atomic_file.hpp"
+#include "ramanbench/base/config_table.hpp"
 #include "ramanbench/spectra/spectrum.hpp"
 
 namespace ramanbench::instruments {

@@ -1,4 +1,4 @@
-// PWR-SEN request encoding and strict reply decoding (instruments.md §4.1). Every decoder
+// PWR-SEN request encoding and strict reply decoding (docs/protocols.md, "PWR-SEN power meter"). Every decoder
 // names the byte it rejects, so a garbage answer is one readable line in the log.
 #include <algorithm>
 #include <charconv>

@@ -135,7 +135,7 @@ SimBulkIn SimUsbDevice::bulk_in(std::uint8_t endpoint, std::size_t max_length) {
     return r;
   }
   // A device sends whole packets: a host buffer that is not a multiple of wMaxPacketSize and
-  // smaller than what is waiting overflows (the pitfall of instruments.md §1.7).
+  // smaller than what is waiting overflows (the pitfall of docs/protocols.md, "USB packet sizes").
   std::uint16_t mps = 512;
   for (const auto& ep : description_.endpoints)
     if (ep.address == endpoint) mps = ep.max_packet_size;

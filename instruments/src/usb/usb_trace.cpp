@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::instruments {
 namespace {

@@ -8,12 +8,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "ramanbench/spectra/atomic_file.hpp"
-#include "ramanbench/spectra/config_table.hpp"
+#include "ramanbench/base/atomic_file.hpp"
+#include "ramanbench/base/config_table.hpp"
+#include "ramanbench/calibration/result_file.hpp"
 
 namespace ramanbench::core::batch {
 namespace {
@@ -75,25 +75,18 @@ Result<CalibrationInput> read_calibration(const ConfigTable& t, const fs::path& 
   if (!rel) return tl::unexpected(rel.error());
   CalibrationInput c;
   c.result = fs::path(*rel).is_absolute() || base_dir.empty() ? fs::path(*rel) : base_dir / *rel;
-  auto text = read_file(c.result);
-  if (!text) return tl::unexpected(t.error_at("result", text.error().message));
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(*text);
-  } catch (const std::exception& e) {
-    return tl::unexpected(t.error_at("result", fmt::format("{}: not JSON: {}", c.result.string(), e.what())));
-  }
-  const auto lam = j.find("lambda_opt_nm");
-  if (lam == j.end() || !lam->is_object() || !lam->contains("value") || !(*lam)["value"].is_number())
+  auto r = calibration::read_result(c.result);
+  if (!r) return tl::unexpected(t.error_at("result", r.error().message));
+  if (!r->lambda_opt_nm)
     return tl::unexpected(t.error_at("result", fmt::format("{}: no lambda_opt_nm.value (not a calibration result)", c.result.string())));
-  if (j.value("converged", false) == false)
+  if (!r->converged)
     return tl::unexpected(t.error_at(
         "result", fmt::format("{}: the calibration did not converge ({}): no usable lambda_opt", c.result.string(),
-                              j.value("reason", j.value("status", std::string("unknown"))))));
-  c.lambda_opt_nm = (*lam)["value"].get<double>();
-  c.lambda_opt_sigma_nm = lam->value("sigma", 0.0);
-  c.plausible = j.value("lambda_plausible", true);
-  c.plausibility_reason = j.value("lambda_plausible_reason", std::string());
+                              !r->reason.empty() ? r->reason : !r->status.empty() ? r->status : std::string("unknown"))));
+  c.lambda_opt_nm = r->lambda_opt_nm->value;
+  c.lambda_opt_sigma_nm = r->lambda_opt_nm->sigma;
+  c.plausible = r->lambda_plausible;
+  c.plausibility_reason = r->lambda_plausible_reason;
   if (!(c.lambda_opt_nm > 100 && c.lambda_opt_nm < 5000))
     return tl::unexpected(t.error_at("result", fmt::format("{}: lambda_opt {} nm is not a laser wavelength", c.result.string(), c.lambda_opt_nm)));
   return c;

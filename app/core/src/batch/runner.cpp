@@ -24,7 +24,7 @@
 #include "ramanbench/instruments/laser_factory.hpp"
 #include "ramanbench/instruments/power_meter.hpp"
 #include "ramanbench/instruments/spectrometer.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/jcamp_format.hpp"
 #include "ramanbench/spectra/json_format.hpp"
 #include "ramanbench/spectra/text_format.hpp"

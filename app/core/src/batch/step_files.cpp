@@ -1,7 +1,7 @@
 // Temporary file + rename per file, one syncfs per spectrum.
 #include "step_files.hpp"
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

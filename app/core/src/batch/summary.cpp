@@ -5,7 +5,7 @@
 
 #include <sstream>
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/spectra/metadata_fields.hpp"
 
 namespace ramanbench::core::batch {

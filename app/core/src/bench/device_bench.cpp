@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 #include <fstream>
 
+#include "ramanbench/instruments/device_catalog.hpp"
 #include "ramanbench/instruments/discovery.hpp"
 #include "ramanbench/instruments/laser_factory.hpp"
 #include "ramanbench/instruments/power_meter_hid.hpp"  // discover_power_meters
@@ -15,7 +16,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
 
 bool is_laser_command(const UiCommand& c) {
   return holds<cmd::Arm>(c) || holds<cmd::Disarm>(c) || holds<cmd::SetPower>(c) || holds<cmd::SetWavelength>(c) ||
@@ -28,21 +28,20 @@ bool is_spectrometer_command(const UiCommand& c) {
          holds<cmd::SetProcessing>(c);
 }
 
-// The simulators anyone can connect to, listed with what discovery finds.
+void add_entries(std::vector<InstrumentEntry>& out, const std::vector<instruments::DiscoveredDevice>& found) {
+  for (const auto& d : found) out.push_back({d.kind, d.uri, d.name, d.detail});
+}
+
+// The simulators anyone can connect to (instruments' catalogue).
 std::vector<InstrumentEntry> simulators() {
-  return {{"simulator", "sim:laser", "RBL-1 laser (simulated, Modbus register model)", "770..800 nm, 500 mW"},
-          {"simulator", "sim:wasatch-785?sample=polystyrene", "Wasatch WP-785 (simulated)", "polystyrene sample"},
-          {"simulator", "sim:usb4000?sample=cyclohexane", "Ocean USB4000 (simulated)", "cyclohexane sample"},
-          {"simulator", "sim:usb2000plus?sample=polystyrene", "Ocean USB2000+ (simulated)", "polystyrene sample"},
-          {"simulator", "sim:power-meter?coupling=0.5&noise_mw=0.05",
-           "Mini-Circuits PWR-SEN-6GHS+ (simulated)", "power at the sample: half the laser's"}};
+  std::vector<InstrumentEntry> out;
+  add_entries(out, instruments::simulator_catalog());
+  return out;
 }
 
 std::vector<InstrumentEntry> discover(const std::filesystem::path& profile_dir) {
   auto out = simulators();
-  auto add = [&](const std::vector<instruments::DiscoveredDevice>& found) {
-    for (const auto& d : found) out.push_back({d.kind, d.uri, d.name, d.detail});
-  };
+  auto add = [&](const std::vector<instruments::DiscoveredDevice>& found) { add_entries(out, found); };
   add(instruments::discover_usb_spectrometers());
   add(instruments::discover_power_meters());
   add(instruments::discover_serial_ports());
@@ -60,12 +59,6 @@ std::string results_line(const std::filesystem::path& dir) {
 }
 
 }  // namespace
-
-DeviceKind device_kind(std::string_view uri) {
-  if (starts_with(uri, "sim:laser") || starts_with(uri, "modbus-")) return DeviceKind::laser;
-  if (starts_with(uri, "sim:power-meter") || starts_with(uri, "hid://")) return DeviceKind::power_meter;
-  return DeviceKind::spectrometer;
-}
 
 std::vector<BandMarker> polystyrene_bands(const std::filesystem::path& json) {
   std::vector<BandMarker> out;
@@ -161,10 +154,10 @@ PushResult DeviceBench::submit(UiCommand command) {
     return r;
   }
   if (const auto* c = std::get_if<cmd::Connect>(&command)) {
-    switch (device_kind(c->uri)) {
-      case DeviceKind::laser: return laser_.submit(std::move(command));
-      case DeviceKind::power_meter: return meter_.submit(std::move(command));
-      case DeviceKind::spectrometer: break;
+    switch (instruments::classify_uri(c->uri)) {
+      case instruments::DeviceKind::laser: return laser_.submit(std::move(command));
+      case instruments::DeviceKind::power_meter: return meter_.submit(std::move(command));
+      case instruments::DeviceKind::spectrometer: break;
     }
     return spectrometer_.submit(std::move(command));
   }

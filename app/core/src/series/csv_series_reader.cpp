@@ -6,7 +6,7 @@
 
 #include "csv_series_format.hpp"
 #include "ramanbench/core/series/series_writer.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::core::series {
 

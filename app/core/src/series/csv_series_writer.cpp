@@ -9,7 +9,7 @@
 #include "posix_file.hpp"
 #include "ramanbench/core/series/series_writer.hpp"
 #include "series_continuation.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/version.hpp"
 
 namespace ramanbench::core::series {

@@ -15,7 +15,7 @@
 #include <vector>
 #include <cstdint>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::core::series::h5 {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::core::series {
 

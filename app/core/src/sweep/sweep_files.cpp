@@ -8,7 +8,7 @@
 #include "ramanbench/core/chart.hpp"
 #include "ramanbench/core/sweep/sweep_report.hpp"
 #include "ramanbench/instruments/sample_library.hpp"
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench::core::sweep {
 namespace {

@@ -1,4 +1,4 @@
-// The two-stage cascaded EKF (calibration.md 5.5). Per shot: EKF1 propagates at the IMU
+// The two-stage cascaded EKF (docs/calibration.md, "The cascade"). Per shot: EKF1 propagates at the IMU
 // step, EKF2 takes one Gauss-Markov/random-walk step; the shot's innovation y = z - h(x1, x2)
 // and its full variance S = H1 P1 H1^T + H2 P2 H2^T + R are formed once; EKF1 updates with the
 // Schmidt-style consider inflation R1 = R + H2 P2 H2^T, EKF2 with R2 = R + H1 P1 H1^T, so the

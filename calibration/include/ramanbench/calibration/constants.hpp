@@ -1,4 +1,4 @@
-// Physical constants of the calibration engine (calibration.md section 2): Rb-87 D2 data
+// Physical constants of the calibration engine (docs/calibration.md, "Constants"): Rb-87 D2 data
 // (Steck), CODATA 2018, standard gravity. One place, so every model uses the same numbers.
 #pragma once
 

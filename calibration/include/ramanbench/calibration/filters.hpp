@@ -1,4 +1,5 @@
-// The two filters of the cascade (calibration.md 5.2-5.3), in normalised state units u_i:
+// The two filters of the cascade (docs/calibration.md, "EKF1: atom states and bias" and
+// "EKF2: the AI parameters"), in normalised state units u_i:
 //   EKF1 x1 = [x (1 mm), v (1 mm/s), b (1e-5 rad/s)]: cloud position along k_eff (gradient
 //        term), atom velocity across k_eff and the axis (MZ Sagnac), rate bias;
 //   EKF2 x2 = [eps_k (1e-6), delta (2pi 1 kHz), Delta (2pi 1 GHz), Omega_eff (2pi 50 kHz),
@@ -27,7 +28,7 @@ inline constexpr std::array<double, k_ekf1_states> k_ekf1_units{1e-3, 1e-3, 1e-5
 inline constexpr std::array<double, k_ekf2_states> k_ekf2_units{1e-6, k_two_pi * 1e3, k_two_pi * 1e9, k_two_pi * 50e3,
                                                                 1.0,  1.0,            1.0,            1.0,
                                                                 1e-6};
-// Correlation times of the Gauss-Markov model (calibration.md 5.3), used when gauss_markov.
+// Correlation times of the Gauss-Markov model (docs/calibration.md, "EKF2: the AI parameters"), used when gauss_markov.
 inline constexpr std::array<double, k_ekf2_states> k_ekf2_tau_s{3600, 60, 3600, 600, 10, 600, 600, 3600, 1};
 inline constexpr double k_bias_tau_s = 3600;
 inline constexpr double k_velocity_tau_s = 60;

@@ -1,4 +1,4 @@
-// Finite, detuned Raman pulses and the fringe they produce (calibration.md 3.4-3.5).
+// Finite, detuned Raman pulses and the fringe they produce (docs/calibration.md, "Finite pulses and the path sum").
 // Each pulse is an effective two-level rotation with area theta and detuning angle d; the
 // interferometer is the sum over atom paths: paths that end in |2> at the same place add
 // coherently, the rest add incoherently. The result is the fringe shape

@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "ramanbench/calibration/ins_filter.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::calibration::ins {
 

@@ -11,7 +11,7 @@
 
 #include "ramanbench/calibration/earth_model.hpp"
 #include "ramanbench/calibration/nav_types.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::calibration::ins {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "ramanbench/calibration/sensor_model.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::calibration {
 

@@ -1,4 +1,4 @@
-// The paper's orientation-accuracy evaluation (calibration.md 5.9, claim C2): integrate the
+// The paper's orientation-accuracy evaluation (docs/calibration.md, "Orientation accuracy"; claim C2): integrate the
 // AI-sensor rate along its axis n_AI with calibrated and with uncalibrated (nominal)
 // parameters and compare both angles with the reference; report RMS and maximum error and
 // the improvement 1 - RMS_cal / RMS_uncal. Parameters arrive as plain values (from
@@ -9,7 +9,7 @@
 #include <span>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::calibration::ins {
 
@@ -26,7 +26,7 @@ std::vector<double> ai_measured_rate(std::span<const double> reference_rate_rad_
 // Rate about the body axis `axis_b` (unit vector) from a reference attitude series
 // ([roll, pitch, yaw] rad, C_b^n as in nav_types.hpp) at increasing times: finite differences
 // of the body rotation, central in the interior. omega_in_ned (Earth plus transport rate,
-// constant here) is added when an inertial rate is wanted (calibration.md section 6).
+// constant here) is added when an inertial rate is wanted (docs/calibration.md, "The INS/GNSS reference trajectory").
 Result<std::vector<double>> axis_rate_from_attitude(std::span<const double> t_s,
                                                     std::span<const Eigen::Vector3d> euler_rad,
                                                     const Eigen::Vector3d& axis_b,

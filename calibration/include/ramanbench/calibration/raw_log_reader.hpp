@@ -14,7 +14,7 @@
 
 #include "ramanbench/calibration/gnss_pos_reader.hpp"
 #include "ramanbench/calibration/imu_text_reader.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::calibration::ins {
 

@@ -1,6 +1,8 @@
 // What a calibration run concludes (R.json): k_eff and the optimal Raman wavelength with the
-// plausibility flag (calibration.md 5.7), the bias, every parameter with its convergence
-// time, the sensitivity comparison (5.8), the consistency statistics (section 4) and, when
+// plausibility flag (docs/calibration.md, "Optimal Raman wavelength"), the bias, every
+// parameter with its convergence time, the sensitivity comparison (docs/calibration.md,
+// "Sensitivity"), the consistency statistics (docs/calibration.md, "Consistency and gating")
+// and, when
 // the scenario has a truth, each estimate's error in sigmas.
 #pragma once
 
@@ -86,7 +88,7 @@ struct CalibrationReport {
 CalibrationReport make_report(const CascadeResult& r, const MeasurementSet& m, const Scenario& sc);
 std::string report_json(const CalibrationReport& report);
 
-// The plausibility rule of 5.7 on its own (for tests and the GUI).
+// The plausibility rule of docs/calibration.md, "Optimal Raman wavelength", on its own (for tests and the GUI).
 Plausibility judge_wavelength(double lambda_nm, double eps_k, double eps_sigma, const FilterConfig& f);
 
 // S_Omega, the inertial scale factor and the rate noise of one geometry at the given k_eff.

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "ramanbench/calibration/sensor_model.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::calibration {
 
@@ -31,7 +31,7 @@ struct ReadoutNoise {
   double atom_number = 1e6;         // atoms detected per shot; 0 = no quantum projection noise
 };
 
-// How EKF1 and EKF2 account for each other (calibration.md 5.5, 5.10).
+// How EKF1 and EKF2 account for each other (docs/calibration.md, "The cascade").
 enum class Coupling {
   schmidt,   // the cross-covariance between the two filters' states is kept (Schmidt-Kalman)
   consider,  // 5.5 as written: only the R inflation; the cross-covariance is dropped
@@ -56,7 +56,7 @@ struct FilterConfig {
   double reference_rate_sigma_rad_s = 0;
   double reference_bias_walk_rad_s_per_sqrt_s = 0;
   Coupling coupling = Coupling::schmidt;
-  double process_noise = 1e-10;     // per AI cycle, in the state units u_i squared (calibration.md 5.4 reads 1e-6)
+  double process_noise = 1e-10;     // per AI cycle, in the state units u_i squared (docs/calibration.md, "Process and measurement noise")
   bool gauss_markov = false;        // true: the table's tau_i; false: random walks (tau -> infinity)
   double imu_step_s = 0.01;         // EKF1 propagation step between shots
   double gate_nis = 9.0;            // reject a shot when y^2/S exceeds this
@@ -88,7 +88,7 @@ struct Scenario {
   FilterConfig filter;
 };
 
-// Built-in defaults of [nominal] for a sensor (calibration.md 5.3), before the file applies.
+// Built-in defaults of [nominal] for a sensor (docs/calibration.md, "Scenarios"), before the file applies.
 Scenario default_scenario(Geometry g);
 
 Result<Scenario> parse_scenario(std::string_view toml_text, std::string_view name);

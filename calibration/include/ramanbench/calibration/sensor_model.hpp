@@ -1,8 +1,8 @@
 // The atom-interferometer rate-sensor model shared by the simulator (with the true
 // parameters) and the filters (with their estimates), so the SIL tests the estimator and not
 // a model mismatch. Phase: laser phase + k_eff (kinematic term + Sagnac + gravity-gradient
-// terms) (calibration.md 3.2, 5.2); read-out P = P0 + C0 L (P_ps(dphi) - 1/2), which is
-// P0 - (C0/2) cos(dphi) for ideal pulses (3.3, 5.3). Templated on the scalar for AutoDiff.
+// terms) (docs/calibration.md, "Interferometer phase"); read-out P = P0 + C0 L (P_ps(dphi) - 1/2), which is
+// P0 - (C0/2) cos(dphi) for ideal pulses (docs/calibration.md, "Read-out"). Templated on the scalar for AutoDiff.
 #pragma once
 
 #include <Eigen/Core>
@@ -116,7 +116,7 @@ class SensorModel {
     return probability_from(p, shape(p), phase_rad(p, in));
   }
 
-  // Scale factors (calibration.md 3.2, 5.8): rad per rad/s, and rad per m/s^2 (MZ).
+  // Scale factors (docs/calibration.md, "Scale factors and rate noise"): rad per rad/s, and rad per m/s^2 (MZ).
   [[nodiscard]] double rate_scale_factor(double k_eff_per_m, double velocity_mps, double g_mps2) const;
   [[nodiscard]] static double rate_scale_factor(Geometry g, double k_eff_per_m, double T_s, double velocity_mps,
                                                 double g_mps2);

@@ -1,7 +1,7 @@
 // Raman pulse sequences of the interferometer: Mach-Zehnder (pi/2-pi-pi/2, pulses at 0, T, 2T)
 // and butterfly (pi/2-pi-pi-pi/2, pulses at 0, T/2, 3T/2, 2T). Their pulse weights w_i (the
 // interferometer phase is sum_i w_i phi_i), their area multiples (in pi/2 pulses) and the
-// moment sums sum_i w_i t_i^n of calibration.md 3.1.
+// moment sums sum_i w_i t_i^n (docs/calibration.md, "Pulse sequences and moment sums").
 #pragma once
 
 #include <array>

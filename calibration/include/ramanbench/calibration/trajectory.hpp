@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::calibration {
 
@@ -62,8 +62,8 @@ struct NavTruth {
 // KF-GINS truth.nav: week sow lat lon (deg) h vN vE vD roll pitch yaw (deg).
 Result<std::vector<NavTruth>> read_truth_nav(const std::filesystem::path& path);
 
-// What a perfect IMU would have measured along a truth record (calibration.md 6, truth
-// option), resampled to `step_s` (truth.nav has irregular 0.5-99.5 ms steps), with the truth
+// What a perfect IMU would have measured along a truth record (docs/calibration.md,
+// "A trajectory from a truth attitude"), resampled to `step_s` (truth.nav has irregular 0.5-99.5 ms steps), with the truth
 // attitude in roll/pitch/yaw. Rates come from differentiated attitude: a trajectory, not an
 // AI-grade reference.
 Result<Trajectory> trajectory_from_truth_nav(const std::vector<NavTruth>& nav, double step_s = 0.1);

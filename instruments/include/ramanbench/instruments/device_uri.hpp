@@ -1,4 +1,4 @@
-// Instrument URIs as used in plans and on the command line (DESIGN.md):
+// Instrument URIs as used in plans and on the command line (docs/protocols.md, "Device URIs"):
 //   sim:laser   sim:usb2000plus?sample=polystyrene   usb://2457:101e   hid://20ce:0011
 //   modbus-tcp://127.0.0.1:1502?unit=1&profile=ramanbench-laser
 //   modbus-rtu:///dev/ttyUSB0?baud=115200&unit=1
@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::instruments {
 

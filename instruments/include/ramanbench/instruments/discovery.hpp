@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::instruments {
 
@@ -35,7 +35,7 @@ std::vector<DiscoveredDevice> discover_serial_ports(const std::filesystem::path&
 // Every *.toml under `dir` with a top-level `uri = "..."` (and optional `name`).
 std::vector<DiscoveredDevice> discover_configured(const std::filesystem::path& dir);
 
-// The udev rules for every known USB spectrometer (instruments.md §7.1).
+// The udev rules for every known USB spectrometer (docs/protocols.md, "udev rules").
 std::string udev_rules_text();
 
 }  // namespace ramanbench::instruments

@@ -1,4 +1,4 @@
-// Level-1 seam (instruments.md §6.3): a ModbusClient that talks to an in-process RBL-1
+// Level-1 seam (docs/protocols.md, "Laser simulators"): a ModbusClient that talks to an in-process RBL-1
 // LaserSimDevice, with faults injected as plain fields (timeouts before or after a write is
 // applied, bad data, exceptions, lost link, dropped writes). Also backs `sim:laser`.
 #pragma once

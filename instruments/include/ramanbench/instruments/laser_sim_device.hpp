@@ -1,4 +1,4 @@
-// The simulated RBL-1 laser (instruments.md §3): register semantics, state machine, watchdog,
+// The simulated RBL-1 laser (docs/protocols.md, "The RBL-1 register map"): register semantics, state machine, watchdog,
 // interlock and simple physics (warm-up, power ramp, wavelength tuning, TEC dynamics). Time
 // comes from the caller, so the same model runs on a manual clock in level-1 tests and on
 // the steady clock inside the real Modbus server (`ramanbench sim laser`). Not thread-safe:

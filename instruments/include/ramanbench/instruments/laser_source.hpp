@@ -8,14 +8,14 @@
 #include <string>
 #include <string_view>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::instruments {
 
 enum class LaserState : std::uint8_t { off, armed, warmup, emitting, fault, unknown };
 std::string_view to_string(LaserState s);
 
-// Fault bits of RBL-1 IR7 (instruments.md §3.5); profiles of other devices map onto these.
+// Fault bits of RBL-1 IR7 (docs/protocols.md, "RBL-1 fault bits"); profiles of other devices map onto these.
 namespace laser_fault {
 inline constexpr std::uint16_t interlock = 1u << 0;
 inline constexpr std::uint16_t watchdog = 1u << 1;

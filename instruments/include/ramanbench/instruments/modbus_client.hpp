@@ -1,5 +1,5 @@
-// The ModbusClient seam (instruments.md §6.3): register and coil transactions with the
-// libmodbus error classes of §3.8, so the driver's failure policy is tested against an
+// The ModbusClient seam (docs/protocols.md, "Simulation levels"): register and coil transactions with
+// the libmodbus error classes of docs/protocols.md, "Modbus failure policy", so the driver's failure policy is tested against an
 // in-process fake (level 1) and against real libmodbus (level 2) with the same code.
 #pragma once
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::instruments {
 
@@ -64,7 +64,7 @@ struct ModbusTcpOptions {
   std::string host = "127.0.0.1";
   unsigned port = 502;
   int unit_id = 1;
-  std::chrono::milliseconds response_timeout{200};  // §3.8
+  std::chrono::milliseconds response_timeout{200};  // docs/protocols.md, "Modbus failure policy"
 };
 
 struct ModbusRtuOptions {
@@ -74,7 +74,8 @@ struct ModbusRtuOptions {
   int data_bits = 8;
   int stop_bits = 1;
   int unit_id = 1;
-  // 0: derived, one request + reply frame time at the line rate + 100 ms (§3.8).
+  // 0: derived, one request + reply frame time at the line rate + 100 ms
+  // (docs/protocols.md, "Modbus failure policy").
   std::chrono::milliseconds response_timeout{0};
 };
 
@@ -82,7 +83,8 @@ struct ModbusRtuOptions {
 std::unique_ptr<ModbusClient> make_modbus_tcp_client(const ModbusTcpOptions& options);
 std::unique_ptr<ModbusClient> make_modbus_rtu_client(const ModbusRtuOptions& options);
 
-// Longest RTU frame (256 B x 11 bit) on the wire at `baud`: the sleep before a flush (§3.8).
+// Longest RTU frame (256 B x 11 bit) on the wire at `baud`: the sleep before a flush
+// (docs/protocols.md, "Modbus failure policy").
 std::chrono::milliseconds rtu_max_frame_time(int baud);
 
 }  // namespace ramanbench::instruments

@@ -1,6 +1,6 @@
 // The Modbus laser driver: a LaserSource over any ModbusClient (libmodbus TCP/RTU or the
 // in-process fake), configured by a DeviceProfile, with the failure policy of
-// instruments.md §3.8 (bounded reconnects with back-off, RTU sleep + flush, re-read after a
+// docs/protocols.md, "Modbus failure policy" (bounded reconnects with back-off, RTU sleep + flush, re-read after a
 // timed-out write, a state read first after every reconnect) and the driver-side half of the
 // laser-safety rules (emission only when armed + interlock closed + no fault; off on disconnect).
 #pragma once
@@ -28,7 +28,7 @@ struct ModbusLaserOptions {
   int max_consecutive_timeouts = 3;                           // then the link counts as lost
   std::vector<std::chrono::milliseconds> reconnect_backoff{std::chrono::milliseconds(500), std::chrono::milliseconds(1000),
                                                            std::chrono::milliseconds(2000), std::chrono::milliseconds(5000)};
-  int emission_attempts = 3;  // read-back verification retries (§2.5)
+  int emission_attempts = 3;  // read-back verification retries (docs/protocols.md, "Driver-side laser safety")
   std::chrono::milliseconds rtu_flush_wait{300};  // >= one maximum RTU frame time at the line rate
 };
 
@@ -55,7 +55,7 @@ class ModbusLaser final : public LaserSource {
 
   // The device's current power set-point (what an earlier `set-power` left there).
   Result<double> power_setpoint_mw();
-  // An acquisition run owns emission: after a reconnect the laser may stay on (§3.8).
+  // An acquisition run owns emission: after a reconnect the laser may stay on (docs/protocols.md, "Modbus failure policy").
   void set_emission_owner(bool owned) { owned_ = owned; }
   [[nodiscard]] bool link_lost() const { return link_lost_; }
   [[nodiscard]] int reconnects() const { return reconnects_; }

@@ -1,4 +1,4 @@
-// The RBL-1 laser as a real Modbus server on libmodbus (level 2, instruments.md §6.4): TCP on
+// The RBL-1 laser as a real Modbus server on libmodbus (level 2, docs/protocols.md, "Laser simulators"): TCP on
 // any address HOST resolves to (port 0 -> the kernel's choice, read back with getsockname) or RTU on a pty master.
 // Used in-process by tests (background thread) and by `ramanbench sim laser` (foreground).
 // Faults are injected with SimFault, parsed from the same SPEC text on the command line and on
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "ramanbench/instruments/laser_sim_device.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::instruments {
 

@@ -1,5 +1,5 @@
 // The Ocean Optics legacy-protocol (OOI) model table: IDs, endpoints, frame layout,
-// integration units and limits, electric-dark pixels (instruments.md §1). Shared by the
+// integration units and limits, electric-dark pixels (docs/protocols.md, "Ocean legacy USB protocol"). Shared by the
 // driver and the simulator so both agree on the byte layout.
 #pragma once
 

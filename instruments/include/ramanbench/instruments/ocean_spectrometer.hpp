@@ -26,7 +26,7 @@ Result<std::string> decode_ocean_slot(std::span<const std::uint8_t> reply, int s
 // Strict number parsing of a slot's text; the error names the slot.
 Result<double> parse_ocean_slot_number(std::string_view text, int slot);
 
-// Electric dark, then nonlinearity (P evaluated at the dark-corrected value), §1.5.
+// Electric dark, then nonlinearity (P evaluated at the dark-corrected value), docs/protocols.md, "Ocean frames and corrections".
 struct OceanCorrection {
   bool dark_applied = false;
   bool nonlinearity_applied = false;

@@ -20,7 +20,7 @@
 
 #include "ramanbench/instruments/clock.hpp"
 #include "ramanbench/instruments/spectrometer.hpp"  // LaserIllumination, LaserIlluminationFn
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::instruments {
 

@@ -1,4 +1,4 @@
-// The Mini-Circuits PWR-SEN HID protocol (instruments.md §4.1) as pure functions: requests
+// The Mini-Circuits PWR-SEN HID protocol (docs/protocols.md, "PWR-SEN power meter") as pure functions: requests
 // as the exact bytes handed to hid_write (the 0x00 report-ID prefix, then one 64-byte report)
 // and strict decoders for the 64-byte replies. No I/O here. The driver's own: the simulated
 // sensor keeps its own table (sim_power_sensor.cpp).
@@ -11,7 +11,7 @@
 #include <string_view>
 
 #include "ramanbench/instruments/power_meter.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::instruments::pwrsen {
 

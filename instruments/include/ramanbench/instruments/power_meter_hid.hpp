@@ -31,7 +31,7 @@ Result<std::unique_ptr<PowerMeter>> open_pwrsen_power_meter(HidOpener opener, Pw
 
 // `ramanbench devices`: attached PWR-SEN sensors with the URI that opens each one.
 std::vector<DiscoveredDevice> discover_power_meters();
-// udev rules giving users access to the sensors' /dev/hidrawN (instruments.md §7.1).
+// udev rules giving users access to the sensors' /dev/hidrawN (docs/protocols.md, "udev rules").
 std::string power_meter_udev_rules();
 
 }  // namespace ramanbench::instruments

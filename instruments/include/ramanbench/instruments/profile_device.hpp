@@ -1,4 +1,4 @@
-// Device profiles (instruments.md §3.7): a TOML file maps each logical laser signal to a
+// Device profiles (docs/protocols.md, "Device profiles"): a TOML file maps each logical laser signal to a
 // register type, address, scale, signedness, word order and enum, so one Modbus driver
 // serves RBL-1 and real lasers. Loading is strict: unknown keys, overlapping registers and
 // impossible scales are errors naming the file, line and key.
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "ramanbench/instruments/laser_source.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::instruments {
 

@@ -18,7 +18,7 @@
 #include <utility>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::instruments::sim_ocean {
 

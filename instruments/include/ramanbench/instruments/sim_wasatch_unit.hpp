@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::instruments::sim_wasatch {
 

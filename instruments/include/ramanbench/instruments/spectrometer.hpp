@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 #include "ramanbench/spectra/spectrum.hpp"
 
 namespace ramanbench::instruments {
@@ -58,7 +58,7 @@ struct SpectrumFrame {
 
 struct AcquireOptions {
   bool electric_dark = false;  // subtract the mean of the optically masked pixels
-  bool nonlinearity = false;   // divide by the EEPROM polynomial (after the dark, §1.5)
+  bool nonlinearity = false;   // divide by the EEPROM polynomial (after the dark; docs/protocols.md, "Ocean frames and corrections")
 };
 
 enum class InterlockState { closed_may_fire, open, not_readable };

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 #include "ramanbench/spectra/spectrum.hpp"
 
 namespace ramanbench::spectra {

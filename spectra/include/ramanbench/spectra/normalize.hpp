@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::spectra {
 

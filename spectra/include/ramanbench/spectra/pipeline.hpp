@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "ramanbench/spectra/baseline_result.hpp"
-#include "ramanbench/spectra/config_table.hpp"
+#include "ramanbench/base/config_table.hpp"
 #include "ramanbench/spectra/despike.hpp"
 #include "ramanbench/spectra/intensity_correction.hpp"
 #include "ramanbench/spectra/nonlinearity.hpp"
@@ -46,7 +46,7 @@ struct BaselineStage {
   std::optional<double> p;  // asls only
   std::optional<int> max_iter;
   std::optional<double> tol;
-  bool auto_lam = false;  // choose lam by generalised cross-validation (choose_lambda)
+  bool auto_lam = false;  // choose lam by the L-curve (choose_lambda)
   SnipParams snip;
   ImodpolyParams imodpoly;
 };

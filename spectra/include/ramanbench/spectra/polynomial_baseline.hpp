@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "ramanbench/spectra/baseline_result.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::spectra {
 

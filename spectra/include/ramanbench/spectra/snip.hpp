@@ -22,7 +22,7 @@
 #include <span>
 
 #include "ramanbench/spectra/baseline_result.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::spectra {
 

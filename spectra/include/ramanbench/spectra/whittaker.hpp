@@ -1,6 +1,6 @@
 // Whittaker-smoother baselines: asls, arpls, airpls, iarpls and aspls, following the update
 // rules of pybaselines 1.2.1 (defaults are pybaselines' defaults), a batch form for many
-// spectra of one length, and an automatic choice of lam by generalised cross-validation.
+// spectra of one length, and an automatic choice of lam by the L-curve.
 //
 // Every method solves (W + lam D'D) z = W y repeatedly (D: difference matrix of order
 // diff_order in index space, x spacing ignored), starting from unit weights and updating W
@@ -15,7 +15,7 @@
 
 #include "ramanbench/spectra/banded_solver.hpp"
 #include "ramanbench/spectra/baseline_result.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::spectra {
 

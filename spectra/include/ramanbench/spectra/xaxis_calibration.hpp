@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 #include "ramanbench/spectra/reference_standards.hpp"
 #include "ramanbench/spectra/spectrum.hpp"
 

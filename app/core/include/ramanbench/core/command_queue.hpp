@@ -1,4 +1,4 @@
-// The bounded command queue in front of a device worker (gui.md §6). Producers (the GUI
+// The bounded command queue in front of a device worker (docs/architecture.md, "Device workers"). Producers (the GUI
 // frame loop, the CLI) only try-push and never wait for room. Three classes of command:
 //  - settings coalesce: a pending command with the same key is replaced (latest wins), so
 //    dragging a slider cannot fill the queue;

@@ -1,4 +1,4 @@
-// One worker thread per laser (DESIGN.md): it owns the LaserSource, takes commands from a
+// One worker thread per laser (docs/architecture.md, "Device workers"): it owns the LaserSource, takes commands from a
 // bounded queue, polls the status, beats the device watchdog under the safety policy's
 // lease and publishes immutable snapshots; the GUI and CLI never wait on the device.
 #pragma once

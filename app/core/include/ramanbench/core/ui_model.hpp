@@ -1,4 +1,5 @@
-// The seam between the operator GUI and the device side (gui.md §4.1, §6): the snapshots a
+// The seam between the operator GUI and the device side (docs/gui.md, "The UI as a function";
+// docs/architecture.md, "Device workers"): the snapshots a
 // device worker publishes, the per-frame UiInputs the GUI draws from, and the UiCommand
 // intents the GUI returns. Nothing here touches a device, a clock or ImGui, so the core's
 // device workers (core/bench) publish and take exactly these types.
@@ -34,15 +35,17 @@ struct LaserStatus {
   bool enable_pending = false;   // emission requested, not yet confirmed by the laser
   std::uint32_t fault_bits = 0;
   std::string fault_text;        // names the set bits, empty without a fault
+  // The rest is what the connected laser reports (its identity and readings); 0 until one is
+  // connected, never a model's values assumed.
   double power_setpoint_mw = 0;
   double actual_power_mw = 0;
-  double max_power_mw = 500;
-  double wavelength_setpoint_nm = 785;
-  double actual_wavelength_nm = 785;
-  double min_wavelength_nm = 770;
-  double max_wavelength_nm = 800;
-  double diode_temperature_c = 25;
-  double tec_temperature_c = 25;
+  double max_power_mw = 0;
+  double wavelength_setpoint_nm = 0;
+  double actual_wavelength_nm = 0;
+  double min_wavelength_nm = 0;
+  double max_wavelength_nm = 0;
+  double diode_temperature_c = 0;
+  double tec_temperature_c = 0;
   bool has_watchdog = false;     // false: only the host-side lease protects against a hung host
 };
 

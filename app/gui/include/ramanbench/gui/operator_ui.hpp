@@ -1,4 +1,4 @@
-// The operator screen as a function (gui.md §4.1): draw_operator_ui(UiState&, const UiInputs&)
+// The operator screen as a function (docs/gui.md, "The UI as a function"): draw_operator_ui(UiState&, const UiInputs&)
 // draws one frame and returns the intents the operator expressed. It touches no device,
 // GLFW, GL, clock or file, so the same code runs headless in tests and on screen.
 #pragma once
@@ -31,6 +31,8 @@ struct UiState {
   std::string uri = "sim:wasatch-785?sample=polystyrene";
   float power_mw = 100;
   double wavelength_nm = 785;
+  // Whether the edit fields were fitted to the connected laser's ranges since it connected.
+  bool laser_fields_fitted = false;
   float integration_ms = 10;
   int accumulations = 1;
   std::string save_path = "spectrum.csv";

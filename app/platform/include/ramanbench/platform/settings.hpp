@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "ramanbench/gui/operator_ui.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::platform {
 

@@ -1,5 +1,5 @@
 // A GLFW window with an OpenGL 3.3 core context, the Dear ImGui context and its GLFW and GL3
-// backends (gui.md §2): per frame new_frame() -> ImGui::NewFrame/UI/Render -> render() ->
+// backends (docs/gui.md, "Window and frame"): per frame new_frame() -> ImGui::NewFrame/UI/Render -> render() ->
 // (read_pixels) -> swap(). GLFW and GL stay inside this library's sources.
 #pragma once
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::platform {
 

@@ -1,4 +1,4 @@
-// Deterministic GUI driver without the test engine (gui.md §4): an ImGui context with the
+// Deterministic GUI driver without the test engine (docs/gui.md, "Headless tests"): an ImGui context with the
 // CPU-built default font atlas and the production style, a scripted mouse and keyboard
 // written straight into ImGuiIO each frame (1.86 has no input-event API), widgets found by
 // name through an ItemLocator, and an FNV-1a hash of the draw data. With hooks it also runs

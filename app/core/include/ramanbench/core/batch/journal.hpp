@@ -10,7 +10,7 @@
 #include <string>
 
 #include "ramanbench/core/batch/summary.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::core::batch {
 

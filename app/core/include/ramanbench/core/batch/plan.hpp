@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "ramanbench/instruments/laser_source.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 #include "ramanbench/spectra/pipeline.hpp"
 
 namespace ramanbench::core::batch {

@@ -16,7 +16,7 @@
 
 #include "ramanbench/core/batch/plan.hpp"
 #include "ramanbench/core/batch/summary.hpp"
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::core::batch {
 

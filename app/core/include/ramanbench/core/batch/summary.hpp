@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench::core::batch {
 

@@ -23,11 +23,6 @@
 
 namespace ramanbench::core::bench {
 
-enum class DeviceKind { laser, spectrometer, power_meter };
-// Which instrument a URI opens: sim:laser and modbus-* are lasers, sim:power-meter and hid://
-// power meters, usb:// and other sim: models spectrometers.
-DeviceKind device_kind(std::string_view uri);
-
 struct DeviceBenchOptions {
   std::string laser_uri, spectrometer_uri;  // connected at start when not empty
   std::string power_meter_uri;              // connected at start when not empty

@@ -1,4 +1,4 @@
-// One worker thread per spectrometer (gui.md §6): it owns the Spectrometer opened from a URI,
+// One worker thread per spectrometer (docs/architecture.md, "Device workers"): it owns the Spectrometer opened from a URI,
 // applies commands between acquisitions, acquires single / live / dark frames, subtracts the
 // dark, runs the live processing and publishes each spectrum as an immutable snapshot.
 // cancel_acquisition() (any thread, never waits) cuts a running acquisition short through

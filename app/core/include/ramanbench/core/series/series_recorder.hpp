@@ -1,5 +1,5 @@
-// The series recorder (DESIGN.md: recording that must not drop frames uses a bounded ring
-// with an explicit overflow flag). The acquisition thread pushes frames into a bounded
+// The series recorder (docs/architecture.md, "The series recorder": recording that must not drop frames
+// uses a bounded ring with an explicit overflow flag). The acquisition thread pushes frames into a bounded
 // single-producer/single-consumer ring and never waits for the disk; a writer thread owns
 // the SeriesWriter and drains the ring. A full ring drops the frame, sets the overflow flag
 // and records its sequence number; a writer error stops the recorder and the producer gets

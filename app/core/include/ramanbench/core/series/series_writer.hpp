@@ -7,7 +7,7 @@
 // so a killed process loses at most the frames of the block being collected. No fsync: a
 // power cut may lose what the page cache held.
 //
-// HDF5 layout (serial libhdf5 1.10, default file format, so h5py and h5dump read it):
+// HDF5 layout (serial libhdf5 1.10, the newest file format, which h5py and h5dump read):
 //   /spectra       float64 [frames x pixels], chunked [block_frames x pixels], extendible
 //   /raw           uint16  [frames x pixels] (when SeriesMetadata::store_raw)
 //   /sequence      uint64  [frames]           acquisition sequence numbers (gaps are drops)
@@ -15,11 +15,11 @@
 //   /x             float64 [pixels], attribute `unit`
 //   root attributes: format ("ramanbench-series-1"), instrument, serial, integration_ms,
 //   excitation_nm and power_mw (when known), start_time_utc, software_version.
-// Between blocks the library holds no unwritten state (block write, then H5Fflush), which is
-// what lets a SIGKILL between blocks leave a readable file; HDF5 1.10 has no SWMR here, so a
-// kill during the block write itself may leave that block unreadable (tests/series checks
-// what a kill leaves). HDF5 1.10 locks a file while it is open for writing, so other
-// programs (h5py) open the series once it is closed or its writer is gone.
+// Between blocks the library holds no unwritten state (block write, then H5Fflush). The file
+// is written in SWMR mode, whose ordered metadata writes let a SIGKILL at any point, even
+// inside a block write, leave a file that opens with every earlier block. Such a file keeps
+// the "open for writing" mark: h5py opens it with swmr=True, or after `h5clear -s`
+// (docs/files.md, "Series files after a kill").
 //
 // CSV layout: `# RamanBench series`, `# key: value` lines (format, instrument, serial,
 // integration_ms, excitation_nm, power_mw, start_time_utc, software_version, pixels, x_unit),

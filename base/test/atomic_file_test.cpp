@@ -15,7 +15,7 @@
 #include <fstream>
 #include <thread>
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/test_support.hpp"
 
 namespace ramanbench {

@@ -1,6 +1,6 @@
 // write_file_atomic: temporary file + fsync + rename + fsync of the folder, with the rules of
 // atomic_file.hpp for what it writes over.
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <signal.h>

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace toml {
 inline namespace v3 {

@@ -1,5 +1,5 @@
 // Names for error codes, used in messages and JSON.
-#include "ramanbench/spectra/error.hpp"
+#include "ramanbench/base/error.hpp"
 
 namespace ramanbench {
 

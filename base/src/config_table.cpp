@@ -1,11 +1,11 @@
 // ConfigTable on toml++ (which throws on parse errors: caught here, at the edge).
-#include "ramanbench/spectra/config_table.hpp"
+#include "ramanbench/base/config_table.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "ramanbench/spectra/atomic_file.hpp"
+#include "ramanbench/base/atomic_file.hpp"
 
 namespace ramanbench {
 namespace {

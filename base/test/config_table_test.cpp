@@ -1,7 +1,7 @@
 // Checked TOML reading: types, unknown keys and line numbers in every message.
 #include <gtest/gtest.h>
 
-#include "ramanbench/spectra/config_table.hpp"
+#include "ramanbench/base/config_table.hpp"
 
 using namespace ramanbench;
 
