@@ -20,7 +20,7 @@ BUILD_PACKAGES=(
 # --no-install-recommends, as a minimal machine would).
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang libclang-rt-14-dev binutils
+  clang libclang-rt-14-dev binutils clang-format-14
   libumockdev-dev umockdev
   mbpoll
   python3 python3-pymodbus python3-serial python3-serial-asyncio python3-typer
@@ -69,6 +69,7 @@ check_test_tools() {
     'echo "extern \"C\" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long) { return 0; }" |
      clang++ -fsanitize=fuzzer,address -x c++ - -o "$(mktemp -u)"'
   need binutils readelf --version
+  need clang-format-14 clang-format-14 --version
   need umockdev umockdev-wrapper true
   need mbpoll mbpoll -h
   need "python3-pymodbus python3-serial python3-serial-asyncio" /usr/bin/python3 -c 'import pymodbus.server, serial, serial_asyncio'

@@ -93,4 +93,9 @@ if(RAMANBENCH_BUILD_TESTS)
   if(NOT RAMANBENCH_PYTHON3)
     ramanbench_missing_test_tool("/usr/bin/python3" "python3" "tests run by Python (pymodbus, h5py, demo checks)")
   endif()
+  # The formatter whose output .clang-format describes; a newer clang-format formats differently.
+  find_program(RAMANBENCH_CLANG_FORMAT clang-format-14)  # clang-format-14
+  if(NOT RAMANBENCH_CLANG_FORMAT)
+    ramanbench_missing_test_tool("clang-format-14" "clang-format-14" "formatting check (ci.format)")
+  endif()
 endif()

@@ -78,7 +78,9 @@ int run_acquire(const AcquireArgs& a) {
   o.on_progress = [&](const core::batch::Progress& p) {
     if (tty) {
       const int width = 30;
-      const int filled = p.total ? static_cast<int>(static_cast<double>(width) * static_cast<double>(p.done) / static_cast<double>(p.total)) : 0;
+      const int filled = p.total ? static_cast<int>(static_cast<double>(width) * static_cast<double>(p.done) /
+                                                    static_cast<double>(p.total))
+                                 : 0;
       fmt::print("\r\033[K[{}{}] {}/{} {:.1f}/s ETA {}  {}", std::string(static_cast<std::size_t>(filled), '#'),
                  std::string(static_cast<std::size_t>(width - filled), '.'), p.done, p.total, p.rate_per_s,
                  duration_text(p.eta_s), p.step.substr(0, 60));
@@ -105,8 +107,8 @@ int run_acquire(const AcquireArgs& a) {
     report->reason = fmt::format("{} (signal {})", report->reason, core::SignalGuard::signal_number());
   fmt::print("laser: {}\n", report->laser_shutdown);
   std::fflush(stdout);
-  return report_error("acquire", fmt::format("{}; {} of {} spectra written; continue with --resume", report->reason, done,
-                                             report->planned));
+  return report_error("acquire", fmt::format("{}; {} of {} spectra written; continue with --resume", report->reason,
+                                             done, report->planned));
 }
 
 }  // namespace

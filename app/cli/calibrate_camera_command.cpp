@@ -53,17 +53,19 @@ int run_calibrate_camera(const CalibrateCameraArgs& a) {
     s.y_label = "counts";
     s.meta.title = "lamp band (" + a.lines + ")";
     s.meta.wavelength_coeffs = fit->updated.wavelength_coeffs;
-    s.meta.processing.push_back(fmt::format("pixel -> nm fitted to {} lamp lines, RMS {:.4f} nm", w.lines_used, w.rms_nm));
+    s.meta.processing.push_back(
+        fmt::format("pixel -> nm fitted to {} lamp lines, RMS {:.4f} nm", w.lines_used, w.rms_nm));
     std::string ext = std::filesystem::path(a.spectrum_out).extension().string();
     if (!ext.empty()) ext.erase(0, 1);
     const auto format = spectra::parse_file_format(ext).value_or(spectra::FileFormat::csv);
     if (auto r = spectra::write_spectrum(a.spectrum_out, s, format); !r)
       return report_error("calibrate-camera", r.error().message);
   }
-  fmt::print("{} lamp frames{}: {} peaks, {} lines fitted ({:.2f} - {:.2f} nm), order {}, RMS {:.4f} nm, "
-             "leave-one-out RMS {:.4f} nm, start offset {:+.3f} nm\n",
-             a.frames, (*cam)->has_dark() ? " minus the stored dark" : "", w.peaks_found, w.lines_used, w.min_line_nm,
-             w.max_line_nm, w.order, w.rms_nm, w.cv_rms_nm, w.offset_nm);
+  fmt::print(
+      "{} lamp frames{}: {} peaks, {} lines fitted ({:.2f} - {:.2f} nm), order {}, RMS {:.4f} nm, "
+      "leave-one-out RMS {:.4f} nm, start offset {:+.3f} nm\n",
+      a.frames, (*cam)->has_dark() ? " minus the stored dark" : "", w.peaks_found, w.lines_used, w.min_line_nm,
+      w.max_line_nm, w.order, w.rms_nm, w.cv_rms_nm, w.offset_nm);
   fmt::print("coefficients (nm, lambda = sum c_i px^i):");
   for (std::size_t i = 0; i < fit->updated.wavelength_coeffs.size(); ++i)
     fmt::print(" c{}={:.9g}", i, fit->updated.wavelength_coeffs[i]);
@@ -75,12 +77,16 @@ int run_calibrate_camera(const CalibrateCameraArgs& a) {
 
 void add_calibrate_camera_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<CalibrateCameraArgs>();
-  CLI::App* cmd = root.add_subcommand("calibrate-camera", "Fit a camera spectrometer's pixel -> nm axis from lamp frames "
-                                                          "and write the calibration file");
-  cmd->add_option("--uri", args->uri, "Camera looking at the lamp: camera://0?calibration=F, "
-                                      "camera-file://PATTERN?calibration=F or sim:camera?lamp=neon")->required();
+  CLI::App* cmd = root.add_subcommand("calibrate-camera",
+                                      "Fit a camera spectrometer's pixel -> nm axis from lamp frames "
+                                      "and write the calibration file");
+  cmd->add_option("--uri", args->uri,
+                  "Camera looking at the lamp: camera://0?calibration=F, "
+                  "camera-file://PATTERN?calibration=F or sim:camera?lamp=neon")
+      ->required();
   cmd->add_option("--out", args->out, "Calibration file to write (TOML, atomically)")->required();
-  cmd->add_option("--lines", args->lines, "Lamp lines: neon, argon or a CSV (wavelength_nm_air,relative_intensity,source)");
+  cmd->add_option("--lines", args->lines,
+                  "Lamp lines: neon, argon or a CSV (wavelength_nm_air,relative_intensity,source)");
   cmd->add_option("--frames", args->frames, "Lamp frames summed (default 8)");
   cmd->add_option("--spectrum", args->spectrum_out, "Also write the lamp band on the fitted axis (csv, jdx or json)");
   cmd->callback([args, &run] { run = [args] { return run_calibrate_camera(*args); }; });

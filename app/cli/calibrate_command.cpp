@@ -40,8 +40,8 @@ int run_calibrate(const CalibrateArgs& a) {
     auto p = write_calibration_plots(a.plots, result, rep, *sc);
     if (!p) return report_error("calibrate", p.error().message);
   }
-  fmt::print("k_eff = {:.10g} +- {:.3g} 1/m (eps_k = {:+.3g} +- {:.2g})\n", rep.k_eff_per_m.value, rep.k_eff_per_m.sigma,
-             rep.eps_k.value, rep.eps_k.sigma);
+  fmt::print("k_eff = {:.10g} +- {:.3g} 1/m (eps_k = {:+.3g} +- {:.2g})\n", rep.k_eff_per_m.value,
+             rep.k_eff_per_m.sigma, rep.eps_k.value, rep.eps_k.sigma);
   fmt::print("lambda_opt = {:.6f} +- {:.2g} nm ({})\n", rep.lambda_opt_nm.value, rep.lambda_opt_nm.sigma,
              rep.plausibility.plausible ? (rep.plausibility.reason.empty() ? "plausible" : rep.plausibility.reason)
                                         : "IMPLAUSIBLE: " + rep.plausibility.reason);
@@ -49,14 +49,16 @@ int run_calibrate(const CalibrateArgs& a) {
              rep.bias_rad_s.value, rep.bias_rad_s.sigma, rep.mean_nis, rep.nis_bounds.first, rep.nis_bounds.second,
              rep.shots, rep.gated, rep.ambiguous);
   if (rep.noise_adaptive)
-    fmt::print("read-out noise {:.3f} +- {:.2g} x the [filter] assumption\n", rep.noise_scale.value, rep.noise_scale.sigma);
+    fmt::print("read-out noise {:.3f} +- {:.2g} x the [filter] assumption\n", rep.noise_scale.value,
+               rep.noise_scale.sigma);
   // A run that is not usable says why in its one error line; its warnings are in R.json.
   if (rep.status == cal::CascadeStatus::converged)
     for (const auto& w : rep.warnings) fmt::print(stderr, "ramanbench calibrate: warning: {}\n", w);
   fmt::print("status {} -> {}\n", cal::to_string(rep.status), a.out);
   if (rep.status != cal::CascadeStatus::converged)
-    return report_error("calibrate", fmt::format("{}: {}: no usable estimate{}{}", a.measurements, cal::to_string(rep.status),
-                                                 rep.reason.empty() ? "" : ": ", rep.reason));
+    return report_error("calibrate",
+                        fmt::format("{}: {}: no usable estimate{}{}", a.measurements, cal::to_string(rep.status),
+                                    rep.reason.empty() ? "" : ": ", rep.reason));
   if (!rep.plausibility.plausible)
     return report_error("calibrate",
                         fmt::format("{}: lambda_opt IMPLAUSIBLE: {}", a.measurements, rep.plausibility.reason));
@@ -67,8 +69,9 @@ int run_calibrate(const CalibrateArgs& a) {
 
 void add_calibrate_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<CalibrateArgs>();
-  CLI::App* cmd = root.add_subcommand("calibrate", "Estimate the AI sensor's bias and parameters with the cascaded "
-                                                   "EKF, and the optimal Raman wavelength");
+  CLI::App* cmd = root.add_subcommand("calibrate",
+                                      "Estimate the AI sensor's bias and parameters with the cascaded "
+                                      "EKF, and the optimal Raman wavelength");
   cmd->add_option("--measurements", args->measurements, "Measurement CSV from simulate-ai")
       ->required()
       ->check(CLI::ExistingFile);

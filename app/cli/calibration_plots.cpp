@@ -77,8 +77,17 @@ std::vector<core::Chart> sensitivity_charts(const cal::CalibrationReport& rep) {
   const auto& s = rep.sensitivity;
   const double k_nom = cal::k_nominal_k_eff_per_m, k_hat = rep.k_eff_per_m.value;  // Rb-87 D2, as in R.json
   core::Chart rate{"rate scale factor vs T", "T (ms)", "S_Omega (rad per rad/s)", {}, {}, {}, {}, {}, {}, {}, true};
-  core::Chart inertial{"acceleration (MZ, k T^2) and jerk (butterfly, k T^3/4)", "T (ms)",
-                       "rad per m/s^2 (MZ) / rad per m/s^3 (butterfly)", {}, {}, {}, {}, {}, {}, {}, true};
+  core::Chart inertial{"acceleration (MZ, k T^2) and jerk (butterfly, k T^3/4)",
+                       "T (ms)",
+                       "rad per m/s^2 (MZ) / rad per m/s^3 (butterfly)",
+                       {},
+                       {},
+                       {},
+                       {},
+                       {},
+                       {},
+                       {},
+                       true};
   core::Chart noise{"rate noise vs T", "T (ms)", "rad/s/sqrt(Hz)", {}, {}, {}, {}, {}, {}, {}, true};
   const double phase_noise = s.mach_zehnder.rate_noise_rad_s_per_sqrt_hz.nominal *
                              s.mach_zehnder.rate_rad_per_rad_s.nominal / std::sqrt(s.cycle_s);
@@ -90,7 +99,8 @@ std::vector<core::Chart> sensitivity_charts(const cal::CalibrationReport& rep) {
       core::LineSeries a{label, {}, {}, core::k_palette[static_cast<std::size_t>(colour)], 2, !estimated};
       core::LineSeries b = a, n = a;
       for (double T_ms = 5; T_ms <= 200.0001; T_ms += 5) {
-        const auto gs = cal::sensitivity_of(g, k_nom, k, 0, T_ms * 1e-3, s.velocity_mps, s.g_mps2, s.cycle_s, phase_noise);
+        const auto gs =
+            cal::sensitivity_of(g, k_nom, k, 0, T_ms * 1e-3, s.velocity_mps, s.g_mps2, s.cycle_s, phase_noise);
         a.x.push_back(T_ms);
         a.y.push_back(gs.rate_rad_per_rad_s.estimated);
         b.x.push_back(T_ms);
@@ -109,7 +119,17 @@ std::vector<core::Chart> sensitivity_charts(const cal::CalibrationReport& rep) {
 }
 
 core::Chart innovation_chart(const cal::CascadeResult& r) {
-  core::Chart c{"innovations and the 3-sigma gate", "time since first shot (s)", "z - h (probability)", {}, {}, {}, {}, {}, {}, {}, false};
+  core::Chart c{"innovations and the 3-sigma gate",
+                "time since first shot (s)",
+                "z - h (probability)",
+                {},
+                {},
+                {},
+                {},
+                {},
+                {},
+                {},
+                false};
   const double t0 = r.shots.empty() ? 0.0 : r.shots.front().t_s;
   core::FillBand gate{"+-3 sqrt(S)", {}, {}, {}, core::k_palette[5]};
   core::LineSeries y{"innovation", {}, {}, core::k_palette[0], 1, false};
@@ -120,7 +140,8 @@ core::Chart innovation_chart(const cal::CascadeResult& r) {
     y.x.push_back(s.t_s - t0);
     y.y.push_back(s.innovation);
     if (s.use != cal::ShotUse::updated)
-      c.marks.push_back({s.t_s - t0, s.innovation, s.use == cal::ShotUse::gated ? "gated" : "ambiguous", core::k_palette[1]});
+      c.marks.push_back(
+          {s.t_s - t0, s.innovation, s.use == cal::ShotUse::gated ? "gated" : "ambiguous", core::k_palette[1]});
   }
   c.bands.push_back(gate);
   c.series.push_back(y);

@@ -33,7 +33,8 @@ int run_convert(const ConvertArgs& a) {
   opts.y_column = column_ref(a.y_column);
   if (!a.x_unit.empty()) {
     opts.x_unit = spectra::parse_x_unit(a.x_unit);
-    if (!opts.x_unit) return report_error("convert", fmt::format("--x-unit: unknown unit '{}' (pixel, nm or cm-1)", a.x_unit));
+    if (!opts.x_unit)
+      return report_error("convert", fmt::format("--x-unit: unknown unit '{}' (pixel, nm or cm-1)", a.x_unit));
   }
   auto s = spectra::read_spectrum(a.input, opts);
   if (!s) return report_error("convert", s.error().message);
@@ -49,8 +50,9 @@ int run_convert(const ConvertArgs& a) {
 
 void add_convert_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<ConvertArgs>();
-  CLI::App* cmd = root.add_subcommand("convert", "Convert a spectrum file (CSV/TSV/txt exports, JCAMP-DX, JSON) "
-                                                 "to CSV, JCAMP-DX or JSON");
+  CLI::App* cmd = root.add_subcommand("convert",
+                                      "Convert a spectrum file (CSV/TSV/txt exports, JCAMP-DX, JSON) "
+                                      "to CSV, JCAMP-DX or JSON");
   cmd->add_option("input", args->input, "Input spectrum file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--to", args->to, "Output format: csv, jdx or json")->required();
   cmd->add_option("--out", args->out,

@@ -65,7 +65,8 @@ Result<CalibrationStep> run_calibration(const fs::path& out) {
   if (!plots) return tl::unexpected(plots.error());
   step.plots = *plots;
   if (step.report.status == cal::CascadeStatus::diverged || step.report.status == cal::CascadeStatus::fringe_ambiguity)
-    return fail(Errc::numerical, fmt::format("calibration {}: {}", cal::to_string(step.report.status), step.report.reason));
+    return fail(Errc::numerical,
+                fmt::format("calibration {}: {}", cal::to_string(step.report.status), step.report.reason));
   return step;
 }
 
@@ -99,9 +100,10 @@ int run_demo(const std::string& out_arg) {
   auto calib = run_calibration(out);
   if (!calib) return report_error("demo", calib.error().message);
   const auto& rep = calib->report;
-  fmt::print("   k_eff = {:.10g} +- {:.2g} 1/m, bias = {:.3g} +- {:.2g} rad/s, mean NIS {:.2f}\n", rep.k_eff_per_m.value,
-             rep.k_eff_per_m.sigma, rep.bias_rad_s.value, rep.bias_rad_s.sigma, rep.mean_nis);
-  fmt::print("   lambda_opt = {:.5f} +- {:.2g} nm ({})  [{:.1f} s]\n\n", rep.lambda_opt_nm.value, rep.lambda_opt_nm.sigma,
+  fmt::print("   k_eff = {:.10g} +- {:.2g} 1/m, bias = {:.3g} +- {:.2g} rad/s, mean NIS {:.2f}\n",
+             rep.k_eff_per_m.value, rep.k_eff_per_m.sigma, rep.bias_rad_s.value, rep.bias_rad_s.sigma, rep.mean_nis);
+  fmt::print("   lambda_opt = {:.5f} +- {:.2g} nm ({})  [{:.1f} s]\n\n", rep.lambda_opt_nm.value,
+             rep.lambda_opt_nm.sigma,
              rep.plausibility.plausible ? "plausible" : "IMPLAUSIBLE: " + rep.plausibility.reason, seconds_since(t0));
 
   fmt::print("2. Instruments: RBL-1 laser simulator (Modbus/TCP, libmodbus) and simulated spectrometers\n");
@@ -129,8 +131,9 @@ int run_demo(const std::string& out_arg) {
   if (!run) return report_error("demo", run.error().message);
   fmt::print("   laser: {}\n", run->laser_shutdown);
   if (run->outcome != core::batch::RunOutcome::completed)
-    return report_error("demo", fmt::format("batch {}: {}", run->outcome == core::batch::RunOutcome::stopped ? "stopped" : "failed",
-                                            run->reason));
+    return report_error(
+        "demo", fmt::format("batch {}: {}", run->outcome == core::batch::RunOutcome::stopped ? "stopped" : "failed",
+                            run->reason));
 
   fmt::print("\n4. Excitation sweep report\n");
   std::vector<core::sweep::SweepSpectrum> spectra;
@@ -138,7 +141,8 @@ int run_demo(const std::string& out_arg) {
   for (const auto& row : run->spectra) {
     auto s = core::sweep::load_sweep_spectrum(ro.out_dir / row.file, row.sample, row.repeat, row.power_at_sample_mw);
     if (!s) return report_error("demo", s.error().message);
-    if (row.step < steps.size()) s->simulated_sample = core::sweep::simulated_sample_of(core::batch::spectrometer_for(*plan, steps[row.step]));
+    if (row.step < steps.size())
+      s->simulated_sample = core::sweep::simulated_sample_of(core::batch::spectrometer_for(*plan, steps[row.step]));
     spectra.push_back(std::move(*s));
   }
   core::sweep::SweepOptions so;
@@ -169,8 +173,9 @@ int run_demo(const std::string& out_arg) {
 
 void add_demo_command(CLI::App& root, CommandRun& run) {
   auto out = std::make_shared<std::string>("out/demo");
-  CLI::App* cmd = root.add_subcommand("demo", "Run the main job on simulated instruments: SIL calibration -> "
-                                              "lambda_opt -> Rb-film excitation sweep -> report");
+  CLI::App* cmd = root.add_subcommand("demo",
+                                      "Run the main job on simulated instruments: SIL calibration -> "
+                                      "lambda_opt -> Rb-film excitation sweep -> report");
   cmd->add_option("--out", *out, "Output folder")->capture_default_str();
   cmd->callback([out, &run] { run = [out] { return run_demo(*out); }; });
 }

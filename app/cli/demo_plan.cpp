@@ -26,11 +26,13 @@ std::string spectrometer_units(std::string_view table, std::string_view sample) 
     const char* extra;
     int min_nm, max_nm;
   };
-  constexpr Unit units[] = {{"326:362", "", 300, 400}, {"738:930", "", 700, 800}, {"1105:1400", "&detector=ingaas", 1000, 1100}};
+  constexpr Unit units[] = {
+      {"326:362", "", 300, 400}, {"738:930", "", 700, 800}, {"1105:1400", "&detector=ingaas", 1000, 1100}};
   std::string out;
   for (const auto& u : units)
-    out += fmt::format("{}[[{}]]\nuri = \"sim:usb2000plus?sample={}&range_nm={}{}\"\nmin_excitation_nm = {}\nmax_excitation_nm = {}\n",
-                       out.empty() ? "" : "\n", table, sample, u.range_nm, u.extra, u.min_nm, u.max_nm);
+    out += fmt::format(
+        "{}[[{}]]\nuri = \"sim:usb2000plus?sample={}&range_nm={}{}\"\nmin_excitation_nm = {}\nmax_excitation_nm = {}\n",
+        out.empty() ? "" : "\n", table, sample, u.range_nm, u.extra, u.min_nm, u.max_nm);
   return out;
 }
 

@@ -31,7 +31,8 @@ int run_devices(const DevicesArgs& a) {
     return 0;
   }
   fmt::print("known USB spectrometers:");
-  for (const auto& m : instruments::known_usb_spectrometers()) fmt::print(" {:04x}:{:04x} {};", m.vendor_id, m.product_id, m.name);
+  for (const auto& m : instruments::known_usb_spectrometers())
+    fmt::print(" {:04x}:{:04x} {};", m.vendor_id, m.product_id, m.name);
   fmt::print("\n");
   print_section("USB spectrometers", instruments::discover_usb_spectrometers());
   print_section("HID devices", instruments::discover_hid_devices());
@@ -52,11 +53,13 @@ int run_devices(const DevicesArgs& a) {
     configured.insert(configured.end(), found.begin(), found.end());
   }
   print_section("configured instruments", configured);
-  fmt::print("simulated spectrometers: sim:usb2000plus, sim:usb4000, sim:wasatch-785 (?sample=polystyrene|cyclohexane|"
-             "silicon|rb-film&laser=NM:MW|off)\n");
+  fmt::print(
+      "simulated spectrometers: sim:usb2000plus, sim:usb4000, sim:wasatch-785 (?sample=polystyrene|cyclohexane|"
+      "silicon|rb-film&laser=NM:MW|off)\n");
   fmt::print("simulated power meter: sim:power-meter (?coupling=F&offset_mw=X&noise_mw=S&laser=NM:MW|off)\n");
-  fmt::print("camera spectrometers: camera://INDEX or camera:///dev/videoN, camera-file://PATTERN_OR_VIDEO "
-             "(?calibration=FILE), sim:camera (?sample=...&laser=NM:MW|off&lamp=neon)\n");
+  fmt::print(
+      "camera spectrometers: camera://INDEX or camera:///dev/videoN, camera-file://PATTERN_OR_VIDEO "
+      "(?calibration=FILE), sim:camera (?sample=...&laser=NM:MW|off&lamp=neon)\n");
   return 0;
 }
 
@@ -64,12 +67,15 @@ int run_devices(const DevicesArgs& a) {
 
 void add_devices_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<DevicesArgs>();
-  CLI::App* cmd = root.add_subcommand("devices", "List attached USB spectrometers, HID devices, serial ports and "
-                                                 "configured instruments");
-  cmd->add_option("--config-dir", args->config_dirs, "Folder of instrument *.toml files with uri = \"...\" "
-                                                     "(default: assets/devices and ~/.config/ramanbench/instruments)");
-  cmd->add_flag("--udev-rules", args->udev_rules, "Print the udev rules for the known spectrometers (what "
-                                                  "assets/udev/60-ramanbench.rules holds) and exit");
+  CLI::App* cmd = root.add_subcommand("devices",
+                                      "List attached USB spectrometers, HID devices, serial ports and "
+                                      "configured instruments");
+  cmd->add_option("--config-dir", args->config_dirs,
+                  "Folder of instrument *.toml files with uri = \"...\" "
+                  "(default: assets/devices and ~/.config/ramanbench/instruments)");
+  cmd->add_flag("--udev-rules", args->udev_rules,
+                "Print the udev rules for the known spectrometers (what "
+                "assets/udev/60-ramanbench.rules holds) and exit");
   cmd->callback([args, &run] { run = [args] { return run_devices(*args); }; });
 }
 

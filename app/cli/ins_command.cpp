@@ -31,13 +31,15 @@ void print_stats(const ins::InsRun& run) {
   const double t0 = run.t_first_imu_tag_s;
   fmt::print("IMU   {} samples, {} repeated/backward time tags skipped, {} irregular steps\n", s.imu_samples,
              s.imu_repeats_skipped, s.imu_irregular_steps);
-  fmt::print("GNSS  {} epochs: {} used ({} float), {} float dropped, {} withheld, {} waiting for heading, "
-             "{} gated, {} outside the IMU span, {} out of order (sorted), {} duplicates (dropped)\n",
-             s.gnss_epochs, s.gnss_used, s.gnss_float_used, s.gnss_float_dropped, s.gnss_withheld,
-             s.gnss_waiting_for_heading, s.gnss_rejected, s.gnss_outside_imu, s.gnss_out_of_order, s.gnss_duplicates);
-  fmt::print("align static until {:.1f} s, heading from GNSS course at {:.1f} s (yaw shift {:.1f} deg); "
-             "mean position NIS {:.2f} (3 expected)\n",
-             s.static_end_t_s - t0, s.heading_t_s - t0, s.heading_correction_rad / ins::k_deg, s.nis_pos_mean);
+  fmt::print(
+      "GNSS  {} epochs: {} used ({} float), {} float dropped, {} withheld, {} waiting for heading, "
+      "{} gated, {} outside the IMU span, {} out of order (sorted), {} duplicates (dropped)\n",
+      s.gnss_epochs, s.gnss_used, s.gnss_float_used, s.gnss_float_dropped, s.gnss_withheld, s.gnss_waiting_for_heading,
+      s.gnss_rejected, s.gnss_outside_imu, s.gnss_out_of_order, s.gnss_duplicates);
+  fmt::print(
+      "align static until {:.1f} s, heading from GNSS course at {:.1f} s (yaw shift {:.1f} deg); "
+      "mean position NIS {:.2f} (3 expected)\n",
+      s.static_end_t_s - t0, s.heading_t_s - t0, s.heading_correction_rad / ins::k_deg, s.nis_pos_mean);
 }
 
 // With a truth record there is nothing to estimate: the trajectory is what a perfect IMU
@@ -77,9 +79,8 @@ int run_ins_command(const InsArgs& a) {
     if (!ins::is_gzip_file(a.imu)) return ins::read_imu_text(a.imu);
     auto raw = ins::read_raw_imu(a.imu);
     if (!raw) return tl::unexpected(raw.error());
-    fmt::print("{}: raw log, {} samples, GPS week {}, tick stretch {:+.1f} ppm (from {})\n", a.imu,
-               raw->records.size(), raw->gps_week, (raw->stretch - 1.0) * 1e6,
-               ins::time_tag_path_for(a.imu).string());
+    fmt::print("{}: raw log, {} samples, GPS week {}, tick stretch {:+.1f} ppm (from {})\n", a.imu, raw->records.size(),
+               raw->gps_week, (raw->stretch - 1.0) * 1e6, ins::time_tag_path_for(a.imu).string());
     return std::move(raw->records);
   }();
   if (!imu) return report_error("ins", imu.error().message);
@@ -95,12 +96,12 @@ int run_ins_command(const InsArgs& a) {
   if (run->states > ins::k_ins_states) {
     const ins::ImuErrors& e = run->final_errors;
     const ins::ImuErrors& sd = run->final_errors_sigma;
-    fmt::print("21 states: gyro scale [{:+.2e}, {:+.2e}, {:+.2e}] +- [{:.1e}, {:.1e}, {:.1e}], accelerometer scale "
-               "[{:+.2e}, {:+.2e}, {:+.2e}] +- [{:.1e}, {:.1e}, {:.1e}]; b_a [{:+.3f}, {:+.3f}, {:+.3f}] m/s^2\n",
-               e.gyro_scale.x(), e.gyro_scale.y(), e.gyro_scale.z(), sd.gyro_scale.x(), sd.gyro_scale.y(),
-               sd.gyro_scale.z(), e.accel_scale.x(), e.accel_scale.y(), e.accel_scale.z(), sd.accel_scale.x(),
-               sd.accel_scale.y(), sd.accel_scale.z(), e.accel_bias_m_s2.x(), e.accel_bias_m_s2.y(),
-               e.accel_bias_m_s2.z());
+    fmt::print(
+        "21 states: gyro scale [{:+.2e}, {:+.2e}, {:+.2e}] +- [{:.1e}, {:.1e}, {:.1e}], accelerometer scale "
+        "[{:+.2e}, {:+.2e}, {:+.2e}] +- [{:.1e}, {:.1e}, {:.1e}]; b_a [{:+.3f}, {:+.3f}, {:+.3f}] m/s^2\n",
+        e.gyro_scale.x(), e.gyro_scale.y(), e.gyro_scale.z(), sd.gyro_scale.x(), sd.gyro_scale.y(), sd.gyro_scale.z(),
+        e.accel_scale.x(), e.accel_scale.y(), e.accel_scale.z(), sd.accel_scale.x(), sd.accel_scale.y(),
+        sd.accel_scale.z(), e.accel_bias_m_s2.x(), e.accel_bias_m_s2.y(), e.accel_bias_m_s2.z());
   }
 
   for (const ins::OutageResult& r : ins::outage_results(*run, outages)) {
@@ -109,10 +110,11 @@ int run_ins_command(const InsArgs& a) {
                  r.outage.duration_s);
       continue;
     }
-    fmt::print("outage {:.1f}:{:.1f} s: at its end horizontal {:.2f} m (1-sigma {:.2f}), vertical {:.2f} m, "
-               "velocity {:.3f} m/s\n",
-               r.outage.start_s, r.outage.duration_s, r.horizontal_err_m, r.horizontal_sigma_m, r.vertical_err_m,
-               r.speed_err_m_s);
+    fmt::print(
+        "outage {:.1f}:{:.1f} s: at its end horizontal {:.2f} m (1-sigma {:.2f}), vertical {:.2f} m, "
+        "velocity {:.3f} m/s\n",
+        r.outage.start_s, r.outage.duration_s, r.horizontal_err_m, r.horizontal_sigma_m, r.vertical_err_m,
+        r.speed_err_m_s);
   }
 
   std::vector<ins::OutageSweep> sweeps;
@@ -120,12 +122,13 @@ int run_ins_command(const InsArgs& a) {
   for (double d : a.sweeps) {
     auto sw = ins::sweep_outages(*imu, *gnss, cfg, d, a.sweep_start_s, a.sweep_spacing_s, span_s);
     if (!sw) return report_error("ins", sw.error().message);
-    fmt::print("sweep {:.0f} s outages x {} (every {:.0f} s from {:.0f} s): horizontal at end median {:.2f} m, "
-               "p95 {:.2f} m, max {:.2f} m; 3-D median {:.2f} m; velocity median {:.3f} m/s, p95 {:.3f} m/s; "
-               "error/sigma median {:.2f} (0.83 if consistent)\n",
-               d, sw->horizontal_m.n, a.sweep_spacing_s, a.sweep_start_s, sw->horizontal_m.median, sw->horizontal_m.p95,
-               sw->horizontal_m.max, sw->err_3d_m.median, sw->speed_m_s.median, sw->speed_m_s.p95,
-               sw->normalized_horizontal.median);
+    fmt::print(
+        "sweep {:.0f} s outages x {} (every {:.0f} s from {:.0f} s): horizontal at end median {:.2f} m, "
+        "p95 {:.2f} m, max {:.2f} m; 3-D median {:.2f} m; velocity median {:.3f} m/s, p95 {:.3f} m/s; "
+        "error/sigma median {:.2f} (0.83 if consistent)\n",
+        d, sw->horizontal_m.n, a.sweep_spacing_s, a.sweep_start_s, sw->horizontal_m.median, sw->horizontal_m.p95,
+        sw->horizontal_m.max, sw->err_3d_m.median, sw->speed_m_s.median, sw->speed_m_s.p95,
+        sw->normalized_horizontal.median);
     sweeps.push_back(std::move(*sw));
   }
 
@@ -146,12 +149,15 @@ int run_ins_command(const InsArgs& a) {
 
 void add_ins_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<InsArgs>();
-  CLI::App* cmd = root.add_subcommand("ins", "INS/GNSS reference trajectory (15-state EKF) from an IMU text file and "
-                                             "an RTKLIB .pos file, with simulated GNSS outages");
-  auto* imu = cmd->add_option("--imu", args->imu, "IMU text file: gps_sow wx wy wz [rad/s] fx fy fz [m/s^2] (IMU axes), or the raw "
-                  "IMU.csv.gz (g, deg/s, tick) with IMU.csv.tag.gz beside it")
-      ->check(CLI::ExistingFile);
-  auto* gnss = cmd->add_option("--gnss", args->gnss, "RTKLIB .pos solution file (or .pos.gz)")->check(CLI::ExistingFile);
+  CLI::App* cmd = root.add_subcommand("ins",
+                                      "INS/GNSS reference trajectory (15-state EKF) from an IMU text file and "
+                                      "an RTKLIB .pos file, with simulated GNSS outages");
+  auto* imu = cmd->add_option("--imu", args->imu,
+                              "IMU text file: gps_sow wx wy wz [rad/s] fx fy fz [m/s^2] (IMU axes), or the raw "
+                              "IMU.csv.gz (g, deg/s, tick) with IMU.csv.tag.gz beside it")
+                  ->check(CLI::ExistingFile);
+  auto* gnss =
+      cmd->add_option("--gnss", args->gnss, "RTKLIB .pos solution file (or .pos.gz)")->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Trajectory CSV for simulate-ai (written atomically)")->required();
   cmd->add_option("--outage", args->outages, "Withhold GNSS for START:DURATION s (START after the first IMU sample)");
   cmd->add_option("--config", args->config, "Settings file (key = value; see calibration/INS.md)")

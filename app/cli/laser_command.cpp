@@ -37,13 +37,17 @@ LaserOpenOptions open_options(bool observe) {
   return o;
 }
 
-std::string opt(const std::optional<double>& v, const char* unit) { return v ? fmt::format("{:.1f} {}", *v, unit) : "n/a"; }
+std::string opt(const std::optional<double>& v, const char* unit) {
+  return v ? fmt::format("{:.1f} {}", *v, unit) : "n/a";
+}
 
 void print_status(const LaserStatus& s, const LaserIdentity& id, bool json) {
   if (json) {
     nlohmann::json j;
     j["state"] = std::string(to_string(s.state));
-    auto put = [&](const char* k, const std::optional<double>& v) { j[k] = v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+    auto put = [&](const char* k, const std::optional<double>& v) {
+      j[k] = v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+    };
     put("actual_power_mw", s.actual_power_mw);
     put("actual_wavelength_nm", s.actual_wavelength_nm);
     put("diode_temp_c", s.diode_temp_c);
@@ -64,10 +68,11 @@ void print_status(const LaserStatus& s, const LaserIdentity& id, bool json) {
     return;
   }
   fmt::print("state {}  power {}  wavelength {}  diode {}  tec {}  interlock {}  faults {}{}\n", to_string(s.state),
-             opt(s.actual_power_mw, "mW"), s.actual_wavelength_nm ? fmt::format("{:.3f} nm", *s.actual_wavelength_nm) : "n/a",
+             opt(s.actual_power_mw, "mW"),
+             s.actual_wavelength_nm ? fmt::format("{:.3f} nm", *s.actual_wavelength_nm) : "n/a",
              opt(s.diode_temp_c, "C"), opt(s.tec_temp_c, "C"),
-             s.interlock_closed ? (*s.interlock_closed ? "closed" : "OPEN") : "not readable", describe_faults(s.fault_bits),
-             id.has_watchdog ? "" : "  (no device watchdog)");
+             s.interlock_closed ? (*s.interlock_closed ? "closed" : "OPEN") : "not readable",
+             describe_faults(s.fault_bits), id.has_watchdog ? "" : "  (no device watchdog)");
 }
 
 int run_on(const LaserArgs& a) {
@@ -79,7 +84,8 @@ int run_on(const LaserArgs& a) {
     auto p = (*probe)->power_setpoint_mw();
     if (!p) return report_error("laser", p.error().message);
     power = *p;
-    if (power <= 0.0) return report_error("laser", fmt::format("{}: no power set-point (use --power MW or set-power first)", a.uri));
+    if (power <= 0.0)
+      return report_error("laser", fmt::format("{}: no power set-point (use --power MW or set-power first)", a.uri));
   }
   auto laser = open_laser(a.uri, open_options(false));
   if (!laser) return report_error("laser", laser.error().message);
@@ -122,8 +128,9 @@ int run_on(const LaserArgs& a) {
   // "emission off" only once a status read after the off command shows it.
   auto off = worker.stop_verified();
   if (!off)
-    return report_error("laser", fmt::format("{}: laser state UNKNOWN: the device stopped answering ({}); check the laser",
-                                             a.uri, off.error().message));
+    return report_error(
+        "laser", fmt::format("{}: laser state UNKNOWN: the device stopped answering ({}); check the laser", a.uri,
+                             off.error().message));
   fmt::print("emission off (laser reports {})\n", to_string(off->state));
   return rc;
 }
@@ -153,7 +160,8 @@ int run_laser(const LaserArgs& a) {
 void add_laser_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<LaserArgs>();
   CLI::App* cmd = root.add_subcommand("laser", "Control a laser: status, arm, on, off, set-power, set-wavelength");
-  cmd->add_option("--uri", args->uri, "sim:laser, modbus-tcp://HOST:PORT?unit=1&profile=NAME, modbus-rtu:///dev/tty...")->required();
+  cmd->add_option("--uri", args->uri, "sim:laser, modbus-tcp://HOST:PORT?unit=1&profile=NAME, modbus-rtu:///dev/tty...")
+      ->required();
   cmd->require_subcommand(1);
   auto* status = cmd->add_subcommand("status", "Print the status snapshot (observes only, never writes)");
   status->add_flag("--json", args->json, "As one JSON object");
@@ -163,7 +171,9 @@ void add_laser_command(CLI::App& root, CommandRun& run) {
   on->add_option("--power", args->power_mw, "Power set-point in mW (default: the device's current set-point)");
   cmd->add_subcommand("off", "Switch emission off (verified by read-back)");
   cmd->add_subcommand("set-power", "Set the power in mW")->add_option("MW", args->value, "Power in mW")->required();
-  cmd->add_subcommand("set-wavelength", "Set the wavelength in nm")->add_option("NM", args->value, "Wavelength in nm")->required();
+  cmd->add_subcommand("set-wavelength", "Set the wavelength in nm")
+      ->add_option("NM", args->value, "Wavelength in nm")
+      ->required();
   cmd->callback([args, cmd, &run] {
     args->action = cmd->get_subcommands().front()->get_name();
     run = [args] { return run_laser(*args); };

@@ -99,16 +99,19 @@ Result<void> check_result_matches(const CalibratedAxis& r, const cal::Scenario& 
   const std::string g{cal::to_string(sc.sensor.geometry)};
   if (r.geometry != g)
     return fail(Errc::invalid_argument, fmt::format("{}: geometry '{}' but {} has '{}': the result is for another "
-                                                    "sensor", result_path, r.geometry, scenario_path, g));
+                                                    "sensor",
+                                                    result_path, r.geometry, scenario_path, g));
   auto differs = [](double a, double b) { return std::abs(a - b) > 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}); };
   if (differs(r.prior_k_eff_per_m, sc.nominal.k_eff_per_m))
-    return fail(Errc::invalid_argument, fmt::format("{}: prior k_eff_per_m {} but {} [nominal] has {}: the result is "
-                                                    "for another sensor", result_path, r.prior_k_eff_per_m,
-                                                    scenario_path, sc.nominal.k_eff_per_m));
+    return fail(Errc::invalid_argument,
+                fmt::format("{}: prior k_eff_per_m {} but {} [nominal] has {}: the result is "
+                            "for another sensor",
+                            result_path, r.prior_k_eff_per_m, scenario_path, sc.nominal.k_eff_per_m));
   if (differs(r.prior_bias_rad_s, sc.nominal.bias_rad_s))
-    return fail(Errc::invalid_argument, fmt::format("{}: prior bias_rad_s {} but {} [nominal] has {}: the result is "
-                                                    "for another sensor", result_path, r.prior_bias_rad_s,
-                                                    scenario_path, sc.nominal.bias_rad_s));
+    return fail(Errc::invalid_argument,
+                fmt::format("{}: prior bias_rad_s {} but {} [nominal] has {}: the result is "
+                            "for another sensor",
+                            result_path, r.prior_bias_rad_s, scenario_path, sc.nominal.bias_rad_s));
   return {};
 }
 
@@ -123,8 +126,7 @@ struct Reference {
 std::optional<std::vector<Eigen::Vector3d>> omega_in_from_csv(const std::string& text, std::size_t rows) {
   std::istringstream in(text);
   std::string line;
-  while (std::getline(in, line) && (line.empty() || line.front() == '#')) {
-  }
+  while (std::getline(in, line) && (line.empty() || line.front() == '#')) {}
   std::vector<std::string> header;
   {
     std::istringstream h(line);
@@ -182,17 +184,19 @@ Result<Reference> read_reference(const std::string& path) {
 }
 
 void print_comparison(std::string_view what, const ins::OrientationComparison& c) {
-  fmt::print("{}: RMS uncalibrated {:.4f} mrad (max {:.4f}), calibrated {:.4f} mrad (max {:.4f}): "
-             "improvement {:.1f} % (paper: {:.0f} %)\n",
-             what, 1e3 * c.rms_uncalibrated_rad, 1e3 * c.max_uncalibrated_rad, 1e3 * c.rms_calibrated_rad,
-             1e3 * c.max_calibrated_rad, c.improvement_pct, k_paper_improvement_pct);
+  fmt::print(
+      "{}: RMS uncalibrated {:.4f} mrad (max {:.4f}), calibrated {:.4f} mrad (max {:.4f}): "
+      "improvement {:.1f} % (paper: {:.0f} %)\n",
+      what, 1e3 * c.rms_uncalibrated_rad, 1e3 * c.max_uncalibrated_rad, 1e3 * c.rms_calibrated_rad,
+      1e3 * c.max_calibrated_rad, c.improvement_pct, k_paper_improvement_pct);
 }
 
 void print_budget(std::string_view what, const ins::ErrorBudget& b) {
-  fmt::print("  budget {}: scale term RMS {:.4f} mrad (end {:+.4f}), bias term RMS {:.4f} mrad (end {:+.4f}); "
-             "closed-form RMS {:.4f} mrad\n",
-             what, 1e3 * b.scale_rms_rad, 1e3 * b.scale_end_rad, 1e3 * b.bias_rms_rad, 1e3 * b.bias_end_rad,
-             1e3 * b.total_rms_rad);
+  fmt::print(
+      "  budget {}: scale term RMS {:.4f} mrad (end {:+.4f}), bias term RMS {:.4f} mrad (end {:+.4f}); "
+      "closed-form RMS {:.4f} mrad\n",
+      what, 1e3 * b.scale_rms_rad, 1e3 * b.scale_end_rad, 1e3 * b.bias_rms_rad, 1e3 * b.bias_end_rad,
+      1e3 * b.total_rms_rad);
 }
 
 std::string series_csv(const ins::OrientationComparison& c, std::span<const double> rate_ref,
@@ -200,8 +204,8 @@ std::string series_csv(const ins::OrientationComparison& c, std::span<const doub
   std::string s = "t,omega_ref,omega_ai,theta_ref,theta_uncalibrated,theta_calibrated";
   s += att ? ",theta_attitude\n" : "\n";
   for (std::size_t i = 0; i < c.t_s.size(); ++i) {
-    s += fmt::format("{:.6f},{:.9g},{:.9g},{:.12g},{:.12g},{:.12g}", c.t_s[i], rate_ref[i], rate_ai[i], c.reference_rad[i],
-                     c.uncalibrated_rad[i], c.calibrated_rad[i]);
+    s += fmt::format("{:.6f},{:.9g},{:.9g},{:.12g},{:.12g},{:.12g}", c.t_s[i], rate_ref[i], rate_ai[i],
+                     c.reference_rad[i], c.uncalibrated_rad[i], c.calibrated_rad[i]);
     s += att ? fmt::format(",{:.12g}\n", att->reference_rad[i]) : "\n";
   }
   return s;
@@ -218,7 +222,8 @@ int run_orientation(const OrientationArgs& a) {
     return report_error(cmd, fmt::format("{}: needs a [truth] table (the true scale error and bias)", a.scenario));
   auto res = read_calibrated_axis(a.result);
   if (!res) return report_error(cmd, res.error().message);
-  if (auto ok = check_result_matches(*res, *sc, a.result, a.scenario); !ok) return report_error(cmd, ok.error().message);
+  if (auto ok = check_result_matches(*res, *sc, a.result, a.scenario); !ok)
+    return report_error(cmd, ok.error().message);
   auto ref = read_reference(a.trajectory);
   if (!ref) return report_error(cmd, ref.error().message);
   const cal::Trajectory& tr = ref->traj;
@@ -239,7 +244,8 @@ int run_orientation(const OrientationArgs& a) {
 
   std::optional<ins::OrientationComparison> vs_att;
   if (!tr.rpy_rad.empty() && !ref->omega_in_ned.empty()) {
-    auto w = ins::axis_rate_from_attitude(tr.t_s, tr.rpy_rad, axis, std::span<const Eigen::Vector3d>(ref->omega_in_ned));
+    auto w =
+        ins::axis_rate_from_attitude(tr.t_s, tr.rpy_rad, axis, std::span<const Eigen::Vector3d>(ref->omega_in_ned));
     if (!w) return report_error(cmd, fmt::format("{}: {}", a.trajectory, w.error().message));
     const std::vector<double> theta_att = ins::integrate_rate(tr.t_s, *w, 0.0);
     auto c = ins::compare_orientation(tr.t_s, rate_ai, theta_att, calibrated, nominal);
@@ -255,14 +261,14 @@ int run_orientation(const OrientationArgs& a) {
              nominal.bias_rad_s);
   fmt::print("calibrated (R.json): eps {:+.4g} +- {:.2g}, bias {:+.4g} +- {:.2g} rad/s{}\n", calibrated.scale_error,
              res->eps_sigma, calibrated.bias_rad_s, res->bias_sigma_rad_s, res->converged ? "" : " (NOT converged)");
-  fmt::print("residual errors:    uncalibrated eps {:+.3g}, bias {:+.3g} rad/s; calibrated eps {:+.3g} ({:.2f} sigma), "
-             "bias {:+.3g} rad/s ({:.2f} sigma)\n",
-             truth.scale_error - nominal.scale_error, truth.bias_rad_s - nominal.bias_rad_s,
-             truth.scale_error - calibrated.scale_error,
-             res->eps_sigma > 0 ? std::abs(truth.scale_error - calibrated.scale_error) / res->eps_sigma : 0.0,
-             truth.bias_rad_s - calibrated.bias_rad_s,
-             res->bias_sigma_rad_s > 0 ? std::abs(truth.bias_rad_s - calibrated.bias_rad_s) / res->bias_sigma_rad_s
-                                       : 0.0);
+  fmt::print(
+      "residual errors:    uncalibrated eps {:+.3g}, bias {:+.3g} rad/s; calibrated eps {:+.3g} ({:.2f} sigma), "
+      "bias {:+.3g} rad/s ({:.2f} sigma)\n",
+      truth.scale_error - nominal.scale_error, truth.bias_rad_s - nominal.bias_rad_s,
+      truth.scale_error - calibrated.scale_error,
+      res->eps_sigma > 0 ? std::abs(truth.scale_error - calibrated.scale_error) / res->eps_sigma : 0.0,
+      truth.bias_rad_s - calibrated.bias_rad_s,
+      res->bias_sigma_rad_s > 0 ? std::abs(truth.bias_rad_s - calibrated.bias_rad_s) / res->bias_sigma_rad_s : 0.0);
   print_comparison("vs integrated reference rate (simulator truth)", *vs_truth);
   const ins::ErrorBudget b_unc = ins::error_budget(tr.t_s, theta_ref, truth, nominal);
   const ins::ErrorBudget b_cal = ins::error_budget(tr.t_s, theta_ref, truth, calibrated);
@@ -277,27 +283,33 @@ int run_orientation(const OrientationArgs& a) {
                a.trajectory);
 
   if (a.runs > 0) {
-    if (!res->all_values) return report_error(cmd, res->all_values_missing + " (--runs needs every parameter's estimate)");
+    if (!res->all_values)
+      return report_error(cmd, res->all_values_missing + " (--runs needs every parameter's estimate)");
     auto mc = cal::shot_orientation_monte_carlo(tr, *sc, cal::from_file_units(*res->all_values), a.runs);
     if (!mc) return report_error(cmd, fmt::format("{}: {}", a.trajectory, mc.error().message));
-    fmt::print("from simulated shots ({} runs, seeds {} ... {}; every shot's rate recovered from its measured P): RMS "
-               "uncalibrated {:.4f} mrad, calibrated {:.4f} mrad; improvement {:.1f} +- {:.1f} % (paper: {:.0f} %)\n",
-               a.runs, sc->noise.seed, sc->noise.seed + static_cast<std::uint64_t>(a.runs) - 1,
-               1e3 * mc->mean_rms_uncalibrated_rad, 1e3 * mc->mean_rms_calibrated_rad, mc->mean_improvement_pct,
-               mc->sd_improvement_pct, k_paper_improvement_pct);
+    fmt::print(
+        "from simulated shots ({} runs, seeds {} ... {}; every shot's rate recovered from its measured P): RMS "
+        "uncalibrated {:.4f} mrad, calibrated {:.4f} mrad; improvement {:.1f} +- {:.1f} % (paper: {:.0f} %)\n",
+        a.runs, sc->noise.seed, sc->noise.seed + static_cast<std::uint64_t>(a.runs) - 1,
+        1e3 * mc->mean_rms_uncalibrated_rad, 1e3 * mc->mean_rms_calibrated_rad, mc->mean_improvement_pct,
+        mc->sd_improvement_pct, k_paper_improvement_pct);
   }
 
   if (a.three_axis) {
     const double arw = gyro->arw_rad_per_sqrt_s, walk = gyro->bias_walk_rad_s_per_sqrt_s;
-    if (!res->all_values) return report_error(cmd, res->all_values_missing + " (--three-axis needs every parameter's estimate)");
+    if (!res->all_values)
+      return report_error(cmd, res->all_values_missing + " (--three-axis needs every parameter's estimate)");
     auto mc = cal::three_axis_monte_carlo(tr, *sc, cal::from_file_units(*res->all_values), a.runs, arw, walk);
     if (!mc) return report_error(cmd, fmt::format("{}: {}", a.trajectory, mc.error().message));
-    const auto mrad = [](const Eigen::Vector3d& v) { return fmt::format("{:.3f} / {:.3f} / {:.3f}", 1e3 * v.x(), 1e3 * v.y(), 1e3 * v.z()); };
-    fmt::print("three-axis strapdown ({} runs; gyro ARW {:g} rad/sqrt(s), bias walk {:g} rad/s/sqrt(s); the AI replaces it "
-               "about [{:g}, {:g}, {:g}]): attitude RMS about x / y / z: gyro only {} mrad, AI uncalibrated {} mrad, AI "
-               "calibrated {} mrad; improvement about the AI axis {:.1f} +- {:.1f} % (paper: {:.0f} %)\n",
-               a.runs, arw, walk, axis.x(), axis.y(), axis.z(), mrad(mc->mean_rms_gyro), mrad(mc->mean_rms_uncalibrated),
-               mrad(mc->mean_rms_calibrated), mc->mean_improvement_pct, mc->sd_improvement_pct, k_paper_improvement_pct);
+    const auto mrad = [](const Eigen::Vector3d& v) {
+      return fmt::format("{:.3f} / {:.3f} / {:.3f}", 1e3 * v.x(), 1e3 * v.y(), 1e3 * v.z());
+    };
+    fmt::print(
+        "three-axis strapdown ({} runs; gyro ARW {:g} rad/sqrt(s), bias walk {:g} rad/s/sqrt(s); the AI replaces it "
+        "about [{:g}, {:g}, {:g}]): attitude RMS about x / y / z: gyro only {} mrad, AI uncalibrated {} mrad, AI "
+        "calibrated {} mrad; improvement about the AI axis {:.1f} +- {:.1f} % (paper: {:.0f} %)\n",
+        a.runs, arw, walk, axis.x(), axis.y(), axis.z(), mrad(mc->mean_rms_gyro), mrad(mc->mean_rms_uncalibrated),
+        mrad(mc->mean_rms_calibrated), mc->mean_improvement_pct, mc->sd_improvement_pct, k_paper_improvement_pct);
   }
 
   if (!a.out.empty()) {
@@ -329,9 +341,10 @@ int run_orientation(const OrientationArgs& a) {
 
 void add_orientation_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<OrientationArgs>();
-  CLI::App* cmd = root.add_subcommand(
-      "orientation", "Orientation accuracy (the paper's 35 % claim): integrate the AI rate with nominal and with "
-                     "calibrated parameters and compare with the reference angle");
+  CLI::App* cmd =
+      root.add_subcommand("orientation",
+                          "Orientation accuracy (the paper's 35 % claim): integrate the AI rate with nominal and with "
+                          "calibrated parameters and compare with the reference angle");
   cmd->add_option("--trajectory", args->trajectory,
                   "Reference: trajectory CSV (from `ramanbench ins`, with roll/pitch/yaw for the attitude "
                   "comparison) or a KF-GINS truth.nav")

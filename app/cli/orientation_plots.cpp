@@ -16,8 +16,8 @@ constexpr double k_deg_per_rad = 57.29577951308232;
 constexpr std::size_t k_max_points = 3000;  // enough for a 1200 px wide chart
 
 // Every step-th sample of y(i), scaled, against time since the first sample.
-core::LineSeries decimated(std::string label, std::span<const double> t_s, std::size_t n, core::Rgb color,
-                           double scale, auto&& y) {
+core::LineSeries decimated(std::string label, std::span<const double> t_s, std::size_t n, core::Rgb color, double scale,
+                           auto&& y) {
   core::LineSeries s{std::move(label), {}, {}, color};
   const std::size_t step = std::max<std::size_t>(1, n / k_max_points);
   for (std::size_t i = 0; i < n; i += step) {
@@ -54,12 +54,11 @@ Result<void> write_orientation_tracking_png(const std::filesystem::path& path, c
   angle.x_label = "time since first sample (s)";
   angle.y_label = "angle from start (deg)";
   const double th0 = c.reference_rad[0];
-  angle.series.push_back(decimated("reference (integrated reference rate)", c.t_s, n, core::k_palette[0],
-                                   k_deg_per_rad, [&](std::size_t i) { return c.reference_rad[i] - th0; }));
+  angle.series.push_back(decimated("reference (integrated reference rate)", c.t_s, n, core::k_palette[0], k_deg_per_rad,
+                                   [&](std::size_t i) { return c.reference_rad[i] - th0; }));
   if (in.attitude != nullptr && in.attitude->reference_rad.size() == n) {
     const double a0 = in.attitude->reference_rad[0];
-    angle.series.push_back(decimated("reference attitude (roll/pitch/yaw)", c.t_s, n, core::k_palette[6],
-                                     k_deg_per_rad,
+    angle.series.push_back(decimated("reference attitude (roll/pitch/yaw)", c.t_s, n, core::k_palette[6], k_deg_per_rad,
                                      [&](std::size_t i) { return in.attitude->reference_rad[i] - a0; }));
     angle.series.back().dashed = true;
   }
@@ -83,13 +82,13 @@ Result<void> write_orientation_tracking_png(const std::filesystem::path& path, c
 
 Result<void> write_orientation_drift_png(const std::filesystem::path& path, const OrientationPlotInput& in) {
   if (in.truth == nullptr || in.truth->t_s.size() < 2) return fail(Errc::invalid_argument, "drift plot: no data");
-  std::vector<core::Chart> charts{drift_chart(
-      *in.truth, fmt::format("{}: drift against the integrated reference rate (improvement {:.1f} %)", in.title,
-                             in.truth->improvement_pct))};
+  std::vector<core::Chart> charts{
+      drift_chart(*in.truth, fmt::format("{}: drift against the integrated reference rate (improvement {:.1f} %)",
+                                         in.title, in.truth->improvement_pct))};
   if (in.attitude != nullptr)
-    charts.push_back(drift_chart(*in.attitude,
-                                 fmt::format("{}: drift against the reference attitude (improvement {:.1f} %)",
-                                             in.title, in.attitude->improvement_pct)));
+    charts.push_back(
+        drift_chart(*in.attitude, fmt::format("{}: drift against the reference attitude (improvement {:.1f} %)",
+                                              in.title, in.attitude->improvement_pct)));
   return core::write_chart_grid_png(path, charts, 1, 1100, 420);
 }
 

@@ -14,7 +14,7 @@
 namespace ramanbench::cli {
 
 struct OrientationPlotInput {
-  std::string title;                   // e.g. "drive 0708, butterfly AI on body y"
+  std::string title;  // e.g. "drive 0708, butterfly AI on body y"
   std::span<const double> rate_ref_rad_s, rate_ai_rad_s;
   const calibration::ins::OrientationComparison* truth = nullptr;     // against the integrated reference rate
   const calibration::ins::OrientationComparison* attitude = nullptr;  // against the reference attitude (optional)

@@ -54,12 +54,16 @@ int run_read(const PowerMeterArgs& a) {
   if (!dev) return report_error("power-meter", dev.error().message);
   auto& m = **dev;
   if (a.wavelength_nm != 0)
-    if (auto r = m.set_wavelength_nm(a.wavelength_nm); !r) return report_error("power-meter", "--wavelength-nm: " + r.error().message);
+    if (auto r = m.set_wavelength_nm(a.wavelength_nm); !r)
+      return report_error("power-meter", "--wavelength-nm: " + r.error().message);
   if (a.frequency_mhz != 0)
-    if (auto r = m.set_frequency_mhz(a.frequency_mhz); !r) return report_error("power-meter", "--frequency-mhz: " + r.error().message);
+    if (auto r = m.set_frequency_mhz(a.frequency_mhz); !r)
+      return report_error("power-meter", "--frequency-mhz: " + r.error().message);
   if (a.fast)
-    if (auto r = m.set_mode(instruments::PowerMeterMode::fast); !r) return report_error("power-meter", r.error().message);
-  m.set_poll_interval(std::chrono::duration_cast<instruments::Clock::Duration>(std::chrono::duration<double>(1.0 / a.poll_hz)));
+    if (auto r = m.set_mode(instruments::PowerMeterMode::fast); !r)
+      return report_error("power-meter", r.error().message);
+  m.set_poll_interval(
+      std::chrono::duration_cast<instruments::Clock::Duration>(std::chrono::duration<double>(1.0 / a.poll_hz)));
   for (int k = 1; k <= a.count; ++k) {
     auto r = m.read_power();
     if (!r) return report_error("power-meter", r.error().message);
@@ -73,10 +77,12 @@ int run_read(const PowerMeterArgs& a) {
 
 void add_power_meter_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<PowerMeterArgs>();
-  CLI::App* cmd = root.add_subcommand("power-meter", "Check a HID power sensor (hid://20ce:0011, Mini-Circuits PWR-SEN) "
-                                                     "or the simulated one (sim:power-meter)");
-  cmd->add_option("--uri", args->uri, "Power meter URI, e.g. hid://20ce:0011?serial=S or "
-                                      "sim:power-meter?coupling=0.8&noise_mw=0.05&laser=785:100")
+  CLI::App* cmd = root.add_subcommand("power-meter",
+                                      "Check a HID power sensor (hid://20ce:0011, Mini-Circuits PWR-SEN) "
+                                      "or the simulated one (sim:power-meter)");
+  cmd->add_option("--uri", args->uri,
+                  "Power meter URI, e.g. hid://20ce:0011?serial=S or "
+                  "sim:power-meter?coupling=0.8&noise_mw=0.05&laser=785:100")
       ->required();
   cmd->add_option("--usb-trace", args->usb_trace,
                   "Write every HID report written and read (bytes, status, time) to FILE (docs/protocols.md)");

@@ -53,7 +53,8 @@ Result<int> smooth_number(std::string_view text, std::string_view what, std::str
   if (ec == std::errc::result_out_of_range)
     return fail(Errc::invalid_argument, fmt::format("--smooth: {} '{}' is too large", what, text));
   if (text.empty() || ec != std::errc{} || p != text.data() + text.size())
-    return fail(Errc::invalid_argument, fmt::format("--smooth: {} '{}' is not a whole number ({})", what, text, option));
+    return fail(Errc::invalid_argument,
+                fmt::format("--smooth: {} '{}' is not a whole number ({})", what, text, option));
   return v;
 }
 
@@ -153,7 +154,9 @@ Result<spectra::PipelineConfig> build_config(const ProcessArgs& a) {
   if (a.despike && !c.despike) c.despike = spectra::DespikeParams{};
   if (!a.fit.empty()) {
     auto s = spectra::parse_peak_shape(a.fit);
-    if (!s) return fail(Errc::invalid_argument, fmt::format("--fit: '{}' is not gaussian, lorentzian or pseudo-voigt", a.fit));
+    if (!s)
+      return fail(Errc::invalid_argument,
+                  fmt::format("--fit: '{}' is not gaussian, lorentzian or pseudo-voigt", a.fit));
     c.peaks.fit = *s;
   }
   if (!a.standard.empty()) {
@@ -170,7 +173,8 @@ Result<spectra::PipelineConfig> build_config(const ProcessArgs& a) {
   if (!a.normalize.empty()) {
     auto m = spectra::parse_normalize_method(a.normalize);
     if (!m || *m == spectra::NormalizeMethod::band)
-      return fail(Errc::invalid_argument, fmt::format("--normalize: '{}' is not max, area, vector, min-max or snv", a.normalize));
+      return fail(Errc::invalid_argument,
+                  fmt::format("--normalize: '{}' is not max, area, vector, min-max or snv", a.normalize));
     c.normalize = spectra::NormalizeParams{*m, 0.0};
   }
   if (!a.dark_file.empty()) {
@@ -228,7 +232,8 @@ int write_one(const ProcessArgs& a, const spectra::PipelineConfig& config, const
   // Lines the fit could not take are in STEM.peaks.csv with empty fit columns; say so here too.
   for (const auto& p : r.peaks)
     if (!p.fit_status.empty() && !p.fit)
-      fmt::print(stderr, "ramanbench process: warning: {}: peak at {}: {}\n", in.path, spectra::format_double(p.position), p.fit_status);
+      fmt::print(stderr, "ramanbench process: warning: {}: peak at {}: {}\n", in.path,
+                 spectra::format_double(p.position), p.fit_status);
   return 0;
 }
 
@@ -305,8 +310,9 @@ int run_process(const ProcessArgs& a) {
 
 void add_process_command(CLI::App& root, CommandRun& run) {
   auto a = std::make_shared<ProcessArgs>();
-  CLI::App* cmd = root.add_subcommand("process", "Process spectra: dark, nonlinearity, despike, x-axis correction, crop, "
-                                                 "smoothing, baseline, normalisation, peaks and fits");
+  CLI::App* cmd = root.add_subcommand("process",
+                                      "Process spectra: dark, nonlinearity, despike, x-axis correction, crop, "
+                                      "smoothing, baseline, normalisation, peaks and fits");
   cmd->add_option("inputs", a->inputs, "Input spectrum files")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", a->out, "Output folder")->required();
   cmd->add_option("--pipeline", a->pipeline_file, "Pipeline TOML (flags override it)")->check(CLI::ExistingFile);

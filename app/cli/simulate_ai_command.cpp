@@ -37,7 +37,8 @@ int run_simulate(const SimulateArgs& a) {
     // ARW:WALK, a gyro's errors added to the reference (or to the trajectory as its reference).
     auto g = parse_gyro_errors(a.reference_noise, "--reference-noise");
     if (!g) return report_error("simulate-ai", g.error().message);
-    ref = cal::with_gyro_errors(ref ? *ref : *traj, g->arw_rad_per_sqrt_s, g->bias_walk_rad_s_per_sqrt_s, sc->noise.seed + 1);
+    ref = cal::with_gyro_errors(ref ? *ref : *traj, g->arw_rad_per_sqrt_s, g->bias_walk_rad_s_per_sqrt_s,
+                                sc->noise.seed + 1);
   }
   auto m = cal::simulate_measurements(*traj, *sc, ref ? &*ref : nullptr);
   if (!m) return report_error("simulate-ai", fmt::format("{}{}", ref ? a.reference + ": " : "", m.error().message));
@@ -56,8 +57,9 @@ int run_simulate(const SimulateArgs& a) {
 
 void add_simulate_ai_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<SimulateArgs>();
-  CLI::App* cmd = root.add_subcommand("simulate-ai", "Simulate atom-interferometer shots (SIL) along a trajectory "
-                                                     "from a scenario's true parameters");
+  CLI::App* cmd = root.add_subcommand("simulate-ai",
+                                      "Simulate atom-interferometer shots (SIL) along a trajectory "
+                                      "from a scenario's true parameters");
   cmd->add_option("--trajectory", args->trajectory, "Trajectory CSV: t, omega_x..z (rad/s), f_x..z (m/s^2), body FRD")
       ->required()
       ->check(CLI::ExistingFile);

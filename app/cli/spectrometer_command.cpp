@@ -57,7 +57,8 @@ int print_info_json(const SpectrometerArgs& a, instruments::Spectrometer& s) {
   j["pixels"] = s.pixel_count();
   j["wavelength_coeffs"] = s.wavelength_coeffs();
   j["excitation_nm"] = s.excitation_nm() ? nlohmann::ordered_json(*s.excitation_nm()) : nlohmann::ordered_json(nullptr);
-  j["saturation_counts"] = s.saturation_counts() ? nlohmann::ordered_json(*s.saturation_counts()) : nlohmann::ordered_json(nullptr);
+  j["saturation_counts"] =
+      s.saturation_counts() ? nlohmann::ordered_json(*s.saturation_counts()) : nlohmann::ordered_json(nullptr);
   j["integration_min_ms"] = static_cast<double>(lim.min.count()) / 1000.0;
   // The largest integration the unit accepts (the interface's bound is exclusive).
   j["integration_max_ms"] = static_cast<double>(lim.max.count() - 1) / 1000.0;
@@ -76,7 +77,8 @@ int run_eeprom(const SpectrometerArgs& a) {
   if (!dump) return report_error("spectrometer", dump.error().message);
   const std::string bytes(dump->begin(), dump->end());
   if (auto w = write_file_atomic(a.out, bytes); !w) return report_error("spectrometer", w.error().message);
-  fmt::print("{} {}: {} EEPROM bytes -> {}\n", (*dev)->identity().model, (*dev)->identity().serial, dump->size(), a.out);
+  fmt::print("{} {}: {} EEPROM bytes -> {}\n", (*dev)->identity().model, (*dev)->identity().serial, dump->size(),
+             a.out);
   return 0;
 }
 
@@ -93,13 +95,14 @@ int run_info(const SpectrometerArgs& a) {
   const auto wl = s.wavelengths_nm();
   fmt::print("\nwavelength range: {:.3f} - {:.3f} nm\n", wl.front(), wl.back());
   const auto lim = s.integration_limits();
-  fmt::print("integration: {} us (limits {} us <= t < {} us)\n", s.integration().count(), lim.min.count(), lim.max.count());
+  fmt::print("integration: {} us (limits {} us <= t < {} us)\n", s.integration().count(), lim.min.count(),
+             lim.max.count());
   if (auto sat = s.saturation_counts()) fmt::print("saturation: {:.0f} counts\n", *sat);
   if (auto ex = s.excitation_nm()) fmt::print("excitation: {:.2f} nm\n", *ex);
   if (auto t = s.detector_temperature_c()) fmt::print("detector temperature: {:.2f} degC\n", *t);
   if (auto* laser = s.builtin_laser()) {
     auto il = laser->interlock();
-    const char* state = !il ? "unreadable (error)"
+    const char* state = !il                                                   ? "unreadable (error)"
                         : *il == instruments::InterlockState::closed_may_fire ? "closed (may fire)"
                         : *il == instruments::InterlockState::open            ? "open"
                                                                               : "not readable";
@@ -123,7 +126,8 @@ int run_acquire(const SpectrometerArgs& a) {
     if (fmt_name.empty() || !spectra::parse_file_format(fmt_name)) fmt_name = "csv";
   }
   const auto format = spectra::parse_file_format(fmt_name);
-  if (!format) return report_error("spectrometer", fmt::format("--format: unknown format '{}' (csv, jdx or json)", fmt_name));
+  if (!format)
+    return report_error("spectrometer", fmt::format("--format: unknown format '{}' (csv, jdx or json)", fmt_name));
   if (!(a.integration_ms > 0) || !std::isfinite(a.integration_ms))
     return report_error("spectrometer", "--integration-ms must be a positive number of milliseconds");
   if (a.count < 1) return report_error("spectrometer", "--count must be at least 1");
@@ -131,12 +135,14 @@ int run_acquire(const SpectrometerArgs& a) {
   if (!dev) return report_error("spectrometer", dev.error().message);
   auto& s = **dev;
   const auto us = std::llround(a.integration_ms * 1000.0);
-  if (auto r = s.set_integration(instruments::Microseconds(us)); !r) return report_error("spectrometer", r.error().message);
+  if (auto r = s.set_integration(instruments::Microseconds(us)); !r)
+    return report_error("spectrometer", r.error().message);
   if (auto r = s.set_averaging(a.averages); !r) return report_error("spectrometer", "--averages: " + r.error().message);
   auto* laser = s.builtin_laser();
   if (a.laser_mw > 0) {
     if (!laser) return report_error("spectrometer", "--laser-mw: " + s.identity().model + " has no built-in laser");
-    if (auto r = laser->set_power_mw(a.laser_mw); !r) return report_error("spectrometer", "--laser-mw: " + r.error().message);
+    if (auto r = laser->set_power_mw(a.laser_mw); !r)
+      return report_error("spectrometer", "--laser-mw: " + r.error().message);
     if (auto r = laser->set_enabled(true); !r) return report_error("spectrometer", "--laser-mw: " + r.error().message);
   }
   // The built-in laser is switched off on every way out of this function.
@@ -153,7 +159,8 @@ int run_acquire(const SpectrometerArgs& a) {
     if (u->kind == instruments::SpectrometerUri::Kind::sim && !s.excitation_nm()) {
       sim_excitation_nm = instruments::default_sim_laser(u->sim_model).wavelength_nm;
       if (auto l = u->param("laser"))
-        if (auto spec = instruments::parse_laser_spec(*l); spec && spec->wavelength_nm > 0) sim_excitation_nm = spec->wavelength_nm;
+        if (auto spec = instruments::parse_laser_spec(*l); spec && spec->wavelength_nm > 0)
+          sim_excitation_nm = spec->wavelength_nm;
     }
   }
   for (int k = 1; k <= a.count; ++k) {
@@ -169,7 +176,8 @@ int run_acquire(const SpectrometerArgs& a) {
     double peak = 0;
     for (double v : f->counts) peak = std::max(peak, v);
     fmt::print("{}: {} pixels, {:.3f} ms x {}, max {:.0f} counts, {} saturated -> {} [{}]\n", s.identity().model,
-               sp.size(), a.integration_ms, f->averaged, peak, f->saturated_pixels, path.string(), spectra::to_string(*format));
+               sp.size(), a.integration_ms, f->averaged, peak, f->saturated_pixels, path.string(),
+               spectra::to_string(*format));
   }
   if (s.bad_frames() > 0) fmt::print("{} bad frames from the device were dropped\n", s.bad_frames());
   return 0;
@@ -179,19 +187,22 @@ int run_acquire(const SpectrometerArgs& a) {
 
 void add_spectrometer_command(CLI::App& root, CommandRun& run) {
   auto args = std::make_shared<SpectrometerArgs>();
-  CLI::App* cmd = root.add_subcommand("spectrometer", "Query or acquire from a USB spectrometer (usb://VID:PID) or a "
-                                                      "simulated one (sim:usb2000plus, sim:usb4000, sim:wasatch-785)");
+  CLI::App* cmd = root.add_subcommand("spectrometer",
+                                      "Query or acquire from a USB spectrometer (usb://VID:PID) or a "
+                                      "simulated one (sim:usb2000plus, sim:usb4000, sim:wasatch-785)");
   cmd->add_option("--uri", args->uri, "Spectrometer URI, e.g. usb://2457:101e or sim:usb2000plus?sample=polystyrene")
       ->required();
   cmd->add_option("--usb-trace", args->usb_trace,
                   "Write every USB transfer (direction, request, bytes, status, time) to FILE (docs/protocols.md)");
   cmd->require_subcommand(1);
   CLI::App* info = cmd->add_subcommand("info", "Print identity, pixel count and wavelength coefficients");
-  info->add_flag("--json", args->json, "As JSON: model, serial, pixels, wavelength_coeffs, excitation_nm, saturation_counts, "
-                                       "integration_min_ms, integration_max_ms, tec_min_degC, tec_max_degC");
+  info->add_flag("--json", args->json,
+                 "As JSON: model, serial, pixels, wavelength_coeffs, excitation_nm, saturation_counts, "
+                 "integration_min_ms, integration_max_ms, tec_min_degC, tec_max_degC");
   info->callback([args, &run] { run = [args] { return run_info(*args); }; });
-  CLI::App* eeprom = cmd->add_subcommand("eeprom", "Write the unit's EEPROM as its read command returns it (Wasatch: pages "
-                                                   "0-7, 512 bytes; Ocean: the 17-byte replies for slots 0-19, 340 bytes)");
+  CLI::App* eeprom = cmd->add_subcommand("eeprom",
+                                         "Write the unit's EEPROM as its read command returns it (Wasatch: pages "
+                                         "0-7, 512 bytes; Ocean: the 17-byte replies for slots 0-19, 340 bytes)");
   eeprom->add_option("--out", args->out, "Dump file (sim:...?eeprom=FILE loads it)")->required();
   eeprom->callback([args, &run] { run = [args] { return run_eeprom(*args); }; });
   CLI::App* acq = cmd->add_subcommand("acquire", "Acquire spectra and write them (x axis in nm)");

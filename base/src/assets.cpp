@@ -36,7 +36,8 @@ fs::path resolve_assets_dir(const fs::path& override_dir, const fs::path& exe, c
 const fs::path& assets_dir() {
   static const fs::path dir = [] {
     const char* env = std::getenv(k_assets_env);
-    return resolve_assets_dir(env != nullptr ? fs::path(env) : fs::path{}, running_binary(), RAMANBENCH_SOURCE_ASSETS_DIR);
+    return resolve_assets_dir(env != nullptr ? fs::path(env) : fs::path{}, running_binary(),
+                              RAMANBENCH_SOURCE_ASSETS_DIR);
   }();
   return dir;
 }

@@ -168,7 +168,8 @@ Result<std::optional<std::vector<std::string>>> ConfigTable::string_array(std::s
   std::vector<std::string> out;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const auto* s = (*a)[i].as_string();
-    if (!s) return tl::unexpected(error_at(key, fmt::format("element {} is {}, expected a string", i, type_name((*a)[i]))));
+    if (!s)
+      return tl::unexpected(error_at(key, fmt::format("element {} is {}, expected a string", i, type_name((*a)[i]))));
     out.push_back(s->get());
   }
   return std::optional<std::vector<std::string>>{std::move(out)};
@@ -187,7 +188,9 @@ Result<std::vector<ConfigTable>> ConfigTable::table_array(std::string_view key) 
   const auto* n = get(key);
   if (!n) return out;
   const auto* a = n->as_array();
-  if (!a) return tl::unexpected(error_at(key, fmt::format("expected an array of tables ([[{}]]), found {}", key, type_name(*n))));
+  if (!a)
+    return tl::unexpected(
+        error_at(key, fmt::format("expected an array of tables ([[{}]]), found {}", key, type_name(*n))));
   for (std::size_t i = 0; i < a->size(); ++i) {
     const auto* t = (*a)[i].as_table();
     if (!t) return tl::unexpected(error_at(key, fmt::format("element {} is not a table", i)));

@@ -46,7 +46,8 @@ TEST(Text, FieldsAreSplitAndTrimmed) {
 TEST(Text, ParseFiniteRefusesWhatIsNotOneFiniteNumber) {
   EXPECT_EQ(parse_finite(" +1.5e3 "), 1500.0);
   EXPECT_EQ(parse_finite("-0.25"), -0.25);
-  for (const char* bad : {"", " ", "nan", "inf", "-inf", "1e999", "1.0x", "1 2", "+"}) EXPECT_FALSE(parse_finite(bad)) << bad;
+  for (const char* bad : {"", " ", "nan", "inf", "-inf", "1e999", "1.0x", "1 2", "+"})
+    EXPECT_FALSE(parse_finite(bad)) << bad;
 }
 
 TEST(Statistics, MedianOfOddEvenAndNoValues) {

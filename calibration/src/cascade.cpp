@@ -205,20 +205,23 @@ CascadeResult run_pass(const MeasurementSet& m, const Scenario& sc, double s0) {
   const double ambiguous_fraction = static_cast<double>(r.ambiguous) / n;
   if (ambiguous_fraction > fc.max_gated_fraction) {
     r.status = CascadeStatus::fringe_ambiguity;
-    r.reason = fmt::format("{} of {} shots had a predicted phase sigma above {:.3g} rad (fringe ambiguous); the priors "
-                           "{} too wide for the rates of this trajectory", r.ambiguous, r.shots.size(),
-                           fc.ambiguity_phase_sigma_rad,
-                           fc.reference_rate_sigma_rad_s > 0 ? "or the reference rate's error are" : "are");
+    r.reason = fmt::format(
+        "{} of {} shots had a predicted phase sigma above {:.3g} rad (fringe ambiguous); the priors "
+        "{} too wide for the rates of this trajectory",
+        r.ambiguous, r.shots.size(), fc.ambiguity_phase_sigma_rad,
+        fc.reference_rate_sigma_rad_s > 0 ? "or the reference rate's error are" : "are");
   } else if (gated_fraction > fc.max_gated_fraction) {
     r.status = CascadeStatus::diverged;
-    r.reason = fmt::format("{} of {} shots rejected by the innovation gate (more than {:.1f} %): the model or the "
-                           "priors do not fit the measurements (fringe slip or wrong nominal values)",
-                           r.gated, r.shots.size(), 100 * fc.max_gated_fraction);
+    r.reason = fmt::format(
+        "{} of {} shots rejected by the innovation gate (more than {:.1f} %): the model or the "
+        "priors do not fit the measurements (fringe slip or wrong nominal values)",
+        r.gated, r.shots.size(), 100 * fc.max_gated_fraction);
   } else if (r.noise_adaptive && r.noise_scale > fc.max_noise_scale) {
     r.status = CascadeStatus::diverged;
-    r.reason = fmt::format("the innovations are {:.3g} times the assumed read-out noise (more than max_noise_scale {:g}): "
-                           "the model or the priors do not fit the measurements; that is not noise",
-                           r.noise_scale, fc.max_noise_scale);
+    r.reason = fmt::format(
+        "the innovations are {:.3g} times the assumed read-out noise (more than max_noise_scale {:g}): "
+        "the model or the priors do not fit the measurements; that is not noise",
+        r.noise_scale, fc.max_noise_scale);
   } else if (r.mean_nis > 2.0 * r.nis_bounds.second) {
     r.status = CascadeStatus::diverged;
     r.reason = fmt::format("mean NIS {:.3g} far above its 95 % bound {:.3g}: the filter is inconsistent", r.mean_nis,

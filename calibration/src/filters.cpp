@@ -82,7 +82,8 @@ double measurement_variance(const ReadoutNoise& noise, double p) {
 Propagation1 ekf1_propagation(const FilterConfig& f, double dt, double cycle_s) {
   Propagation1 out;
   const double frac = dt / cycle_s;
-  out.phi << 1.0, f.gauss_markov ? std::exp(-dt / k_velocity_tau_s) : 1.0, f.gauss_markov ? std::exp(-dt / k_bias_tau_s) : 1.0;
+  out.phi << 1.0, f.gauss_markov ? std::exp(-dt / k_velocity_tau_s) : 1.0,
+      f.gauss_markov ? std::exp(-dt / k_bias_tau_s) : 1.0;
   // Q = process_noise per AI cycle in u_i^2, spread over the propagation steps.
   out.qd = Vec1::Constant(f.process_noise * frac);
   out.qd[0] *= 1e-6;  // the cloud position offset is a fixed property of the launcher

@@ -9,8 +9,8 @@ PathStructure make_path_structure(const PulseSequence& seq) {
   PathStructure ps;
   ps.pulses = seq.count;
   struct Info {
-    double place = 0;                           // final position in units of hbar k T / m
-    std::array<int, k_max_pulses> phase{};      // laser-phase coefficient per pulse
+    double place = 0;                       // final position in units of hbar k T / m
+    std::array<int, k_max_pulses> phase{};  // laser-phase coefficient per pulse
   };
   std::array<Info, 8> info{};
   const unsigned n = static_cast<unsigned>(seq.count);

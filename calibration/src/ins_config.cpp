@@ -114,7 +114,8 @@ Result<InsConfig> parse_ins_config(std::string_view text, std::string_view name,
                         c.init_gyro_scale_sigma > 0 && c.init_accel_scale_sigma > 0;
   if (!positive)
     return fail(Errc::invalid_argument, fmt::format("{}: noise, time constants, sigma floors and gaps must be > 0, "
-                                                    "heading_speed_m_s > static_speed_m_s", name));
+                                                    "heading_speed_m_s > static_speed_m_s",
+                                                    name));
   return c;
 }
 

@@ -30,13 +30,13 @@ InsCovarianceN<N> sparse_f_times(const InsCovarianceN<N>& f, const InsCovariance
   const auto rows = [&](int i) { return x.template middleRows<3>(i); };
   out.template middleRows<3>(k_pos_id) = f.template block<3, 3>(k_pos_id, k_pos_id) * rows(k_pos_id) + rows(k_vel_id);
   out.template middleRows<3>(k_vel_id) = f.template block<3, 3>(k_vel_id, k_pos_id) * rows(k_pos_id) +
-                                f.template block<3, 3>(k_vel_id, k_vel_id) * rows(k_vel_id) +
-                                f.template block<3, 3>(k_vel_id, k_att_id) * rows(k_att_id) +
-                                f.template block<3, 3>(k_vel_id, k_ba_id) * rows(k_ba_id);
+                                         f.template block<3, 3>(k_vel_id, k_vel_id) * rows(k_vel_id) +
+                                         f.template block<3, 3>(k_vel_id, k_att_id) * rows(k_att_id) +
+                                         f.template block<3, 3>(k_vel_id, k_ba_id) * rows(k_ba_id);
   out.template middleRows<3>(k_att_id) = f.template block<3, 3>(k_att_id, k_pos_id) * rows(k_pos_id) +
-                                f.template block<3, 3>(k_att_id, k_vel_id) * rows(k_vel_id) +
-                                f.template block<3, 3>(k_att_id, k_att_id) * rows(k_att_id) +
-                                f.template block<3, 3>(k_att_id, k_bg_id) * rows(k_bg_id);
+                                         f.template block<3, 3>(k_att_id, k_vel_id) * rows(k_vel_id) +
+                                         f.template block<3, 3>(k_att_id, k_att_id) * rows(k_att_id) +
+                                         f.template block<3, 3>(k_att_id, k_bg_id) * rows(k_bg_id);
   out.template middleRows<3>(k_bg_id) = f(k_bg_id, k_bg_id) * rows(k_bg_id);
   out.template middleRows<3>(k_ba_id) = f(k_ba_id, k_ba_id) * rows(k_ba_id);
   if constexpr (N > k_ins_states) {
@@ -134,10 +134,10 @@ Result<void> InsFilterN<N>::propagate(const ImuIncrement& raw) {
     inc.dvel_m_s = inc.dvel_m_s.cwiseQuotient(Eigen::Vector3d::Ones() + errors_.accel_scale);
   }
   // A long gap makes the previous increment a poor neighbour for the two-sample terms.
-  const ImuIncrement prev = last_corrected_.dt_s > 0 && raw.dt_s < 2.0 * last_corrected_.dt_s &&
-                                    last_corrected_.dt_s < 2.0 * raw.dt_s
-                                ? last_corrected_
-                                : ImuIncrement{};
+  const ImuIncrement prev =
+      last_corrected_.dt_s > 0 && raw.dt_s < 2.0 * last_corrected_.dt_s && last_corrected_.dt_s < 2.0 * raw.dt_s
+          ? last_corrected_
+          : ImuIncrement{};
   const NavState next = mechanize(nav_, prev, inc);
   if (!finite(next))
     return fail(Errc::numerical, fmt::format("IMU t={:.4f} s: mechanisation produced a non-finite state", raw.t_s));
@@ -151,8 +151,10 @@ Result<void> InsFilterN<N>::propagate(const ImuIncrement& raw) {
   q.template segment<3>(k_pos_id).setZero();
   q.template segment<3>(k_vel_id).setConstant(n.vrw_m_s_per_sqrt_s * n.vrw_m_s_per_sqrt_s);
   q.template segment<3>(k_att_id).setConstant(n.arw_rad_per_sqrt_s * n.arw_rad_per_sqrt_s);
-  q.template segment<3>(k_bg_id).setConstant(2.0 * n.gyro_bias_sigma_rad_s * n.gyro_bias_sigma_rad_s / n.gyro_bias_tau_s);
-  q.template segment<3>(k_ba_id).setConstant(2.0 * n.accel_bias_sigma_m_s2 * n.accel_bias_sigma_m_s2 / n.accel_bias_tau_s);
+  q.template segment<3>(k_bg_id).setConstant(2.0 * n.gyro_bias_sigma_rad_s * n.gyro_bias_sigma_rad_s /
+                                             n.gyro_bias_tau_s);
+  q.template segment<3>(k_ba_id).setConstant(2.0 * n.accel_bias_sigma_m_s2 * n.accel_bias_sigma_m_s2 /
+                                             n.accel_bias_tau_s);
   if constexpr (N > k_ins_states) {
     q.template segment<3>(k_sg_id).setConstant(2.0 * n.gyro_scale_sigma * n.gyro_scale_sigma / n.scale_tau_s);
     q.template segment<3>(k_sa_id).setConstant(2.0 * n.accel_scale_sigma * n.accel_scale_sigma / n.scale_tau_s);
@@ -191,7 +193,8 @@ Geodetic InsFilterN<N>::antenna_position() const {
 template <int N>
 Eigen::Vector3d InsFilterN<N>::antenna_velocity_ned_m_s() const {
   const Eigen::Matrix3d c_bn = nav_.q_bn.toRotationMatrix();
-  const Eigen::Vector3d w_in = earth_rate_ned(nav_.lat_rad) + transport_rate_ned(nav_.lat_rad, nav_.h_m, nav_.v_ned_m_s);
+  const Eigen::Vector3d w_in =
+      earth_rate_ned(nav_.lat_rad) + transport_rate_ned(nav_.lat_rad, nav_.h_m, nav_.v_ned_m_s);
   const Eigen::Vector3d& l = options_.antenna_lever_b_m;
   return nav_.v_ned_m_s + c_bn * corrected_rate_rad_s().cross(l) - w_in.cross(c_bn * l);
 }
@@ -213,12 +216,14 @@ Result<UpdateReport> InsFilterN<N>::update_velocity(const GnssVelocityFix& fix) 
   const Eigen::Vector3d dz = antenna_velocity_ned_m_s() - fix.v_ned_m_s;
   const Eigen::Matrix3d c_bn = nav_.q_bn.toRotationMatrix();
   const Eigen::Vector3d& l = options_.antenna_lever_b_m;
-  const Eigen::Vector3d w_in = earth_rate_ned(nav_.lat_rad) + transport_rate_ned(nav_.lat_rad, nav_.h_m, nav_.v_ned_m_s);
+  const Eigen::Vector3d w_in =
+      earth_rate_ned(nav_.lat_rad) + transport_rate_ned(nav_.lat_rad, nav_.h_m, nav_.v_ned_m_s);
   Eigen::Matrix<double, 3, N> h = Eigen::Matrix<double, 3, N>::Zero();
   h.template block<3, 3>(0, k_vel_id) = Eigen::Matrix3d::Identity();
   h.template block<3, 3>(0, k_att_id) = skew(c_bn * corrected_rate_rad_s().cross(l)) - skew(w_in) * skew(c_bn * l);
   h.template block<3, 3>(0, k_bg_id) = -c_bn * skew(l);
-  if constexpr (N > k_ins_states) h.template block<3, 3>(0, k_sg_id) = -c_bn * skew(l) * corrected_rate_rad_s().asDiagonal();
+  if constexpr (N > k_ins_states)
+    h.template block<3, 3>(0, k_sg_id) = -c_bn * skew(l) * corrected_rate_rad_s().asDiagonal();
   const Eigen::Matrix3d r = fix.sigma_ned_m_s.cwiseAbs2().asDiagonal();
   return this->template update<3>(dz, h, r);
 }
@@ -247,7 +252,8 @@ Result<UpdateReport> InsFilterN<N>::update(const Eigen::Matrix<double, M, 1>& dz
   const Eigen::Matrix<double, M, M> s = h * pht + r;
   const Eigen::LDLT<Eigen::Matrix<double, M, M>> ldlt(s);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 0.0).all())
-    return fail(Errc::numerical, fmt::format("GNSS update at t={:.4f} s: innovation covariance not positive", nav_.t_s));
+    return fail(Errc::numerical,
+                fmt::format("GNSS update at t={:.4f} s: innovation covariance not positive", nav_.t_s));
   UpdateReport rep;
   rep.dim = M;
   rep.nis = dz.dot(ldlt.solve(dz));
@@ -271,7 +277,8 @@ Result<UpdateReport> InsFilterN<N>::update(const Eigen::Matrix<double, M, 1>& dz
 
 template <int N>
 void InsFilterN<N>::feedback(const Vector& dx) {
-  const Geodetic corrected = geodetic_offset(Geodetic{nav_.lat_rad, nav_.lon_rad, nav_.h_m}, -dx.template segment<3>(k_pos_id));
+  const Geodetic corrected =
+      geodetic_offset(Geodetic{nav_.lat_rad, nav_.lon_rad, nav_.h_m}, -dx.template segment<3>(k_pos_id));
   nav_.lat_rad = corrected.lat_rad;
   nav_.lon_rad = corrected.lon_rad;
   nav_.h_m = corrected.h_m;

@@ -26,8 +26,8 @@ void fill_velocities(std::vector<GnssEpoch>& g) {
     const std::size_t a = i > 0 ? i - 1 : i, b = i + 1 < g.size() ? i + 1 : i;
     if (a == b) continue;
     const double dt = g[b].t_s - g[a].t_s;
-    g[i].v_ned_m_s = geodetic_difference_ned_m(g[b].lat_rad, g[b].lon_rad, g[b].h_m, g[a].lat_rad, g[a].lon_rad,
-                                               g[a].h_m) / dt;
+    g[i].v_ned_m_s =
+        geodetic_difference_ned_m(g[b].lat_rad, g[b].lon_rad, g[b].h_m, g[a].lat_rad, g[a].lon_rad, g[a].h_m) / dt;
     g[i].sigma_v_ned_m_s = Eigen::Vector3d::Constant(0.2);
   }
 }
@@ -86,8 +86,10 @@ Result<InsRun> run_filter(InsRun run, std::span<const ImuRecord> imu, const std:
   p.diagonal().template segment<3>(k_pos_id) = g0.sigma_ned_m.cwiseMax(cfg.gnss_pos_sigma_floor_m).cwiseAbs2();
   p.diagonal().template segment<3>(k_vel_id).setConstant(0.1 * 0.1);
   p.diagonal().template segment<3>(k_att_id) = Eigen::Vector3d(rp * rp, rp * rp, k_pi * k_pi);
-  p.diagonal().template segment<3>(k_bg_id).setConstant(cfg.init_gyro_bias_sigma_rad_s * cfg.init_gyro_bias_sigma_rad_s);
-  p.diagonal().template segment<3>(k_ba_id).setConstant(cfg.init_accel_bias_sigma_m_s2 * cfg.init_accel_bias_sigma_m_s2);
+  p.diagonal().template segment<3>(k_bg_id).setConstant(cfg.init_gyro_bias_sigma_rad_s *
+                                                        cfg.init_gyro_bias_sigma_rad_s);
+  p.diagonal().template segment<3>(k_ba_id).setConstant(cfg.init_accel_bias_sigma_m_s2 *
+                                                        cfg.init_accel_bias_sigma_m_s2);
   if constexpr (N > k_ins_states) {
     p.diagonal().template segment<3>(k_sg_id).setConstant(cfg.init_gyro_scale_sigma * cfg.init_gyro_scale_sigma);
     p.diagonal().template segment<3>(k_sa_id).setConstant(cfg.init_accel_scale_sigma * cfg.init_accel_scale_sigma);
@@ -127,7 +129,8 @@ Result<InsRun> run_filter(InsRun run, std::span<const ImuRecord> imu, const std:
     }
     if (dt > cfg.max_imu_gap_s)
       return fail(Errc::invalid_argument, fmt::format("IMU line {}: time jumps by {:.3f} s at t={:.4f} (limit "
-                                                      "max_imu_gap_s = {} s)", r.line, dt, r.t_s, cfg.max_imu_gap_s));
+                                                      "max_imu_gap_s = {} s)",
+                                                      r.line, dt, r.t_s, cfg.max_imu_gap_s));
     if (dt > 1.5 * dt_nominal) ++run.stats.imu_irregular_steps;
     t_prev = r.t_s;
     ++run.stats.imu_samples;
@@ -182,7 +185,8 @@ Result<InsRun> run_filter(InsRun run, std::span<const ImuRecord> imu, const std:
         }
         const double ys = cfg.init_yaw_sigma_deg * k_deg;
         pc.diagonal().template segment<3>(k_pos_id) = g.sigma_ned_m.cwiseMax(cfg.float_pos_sigma_m).cwiseAbs2();
-        pc.diagonal().template segment<3>(k_vel_id) = g.sigma_v_ned_m_s.cwiseMax(cfg.gnss_vel_sigma_floor_m_s).cwiseAbs2();
+        pc.diagonal().template segment<3>(k_vel_id) =
+            g.sigma_v_ned_m_s.cwiseMax(cfg.gnss_vel_sigma_floor_m_s).cwiseAbs2();
         pc(k_att_id + 2, k_att_id + 2) = ys * ys;
         filter.set_nav(s);
         filter.set_covariance(pc);
@@ -227,7 +231,8 @@ Result<InsRun> run_filter(InsRun run, std::span<const ImuRecord> imu, const std:
   run.stats.nis_pos_mean = nis_n > 0 ? nis_sum / nis_n : 0.0;
   if (!heading_known)
     return fail(Errc::invalid_argument, fmt::format("alignment: the GNSS speed never reached heading_speed_m_s = {} "
-                                                    "m/s, so the heading is unknown", cfg.heading_speed_m_s));
+                                                    "m/s, so the heading is unknown",
+                                                    cfg.heading_speed_m_s));
   run.states = N;
   run.final_errors = filter.imu_errors();
   const auto sd = filter.covariance().diagonal().cwiseSqrt().eval();
@@ -279,7 +284,8 @@ Result<InsRun> run_ins(std::span<const ImuRecord> imu, std::vector<GnssEpoch> gn
   if (static_end - t0 < cfg.min_static_s)
     return fail(Errc::invalid_argument,
                 fmt::format("alignment: only {:.1f} s of static data at the start (need {:.1f} s with GNSS speed < "
-                            "{} m/s)", std::max(0.0, static_end - t0), cfg.min_static_s, cfg.static_speed_m_s));
+                            "{} m/s)",
+                            std::max(0.0, static_end - t0), cfg.min_static_s, cfg.static_speed_m_s));
   Eigen::Vector3d f_sum = Eigen::Vector3d::Zero(), w_sum = Eigen::Vector3d::Zero();
   int n_static = 0;
   for (const ImuRecord& r : imu) {

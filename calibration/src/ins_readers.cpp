@@ -34,8 +34,8 @@ Result<std::vector<double>> numbers(std::string_view line, std::size_t need, std
   for (std::size_t i = 0; i < fields.size(); ++i) {
     const auto x = base::parse_finite(fields[i]);
     if (!x)
-      return fail(Errc::parse_error, fmt::format("{}:{}: field {}: not a finite number: '{}'", name, line_no, i + 1,
-                                                 fields[i]));
+      return fail(Errc::parse_error,
+                  fmt::format("{}:{}: field {}: not a finite number: '{}'", name, line_no, i + 1, fields[i]));
     v[i] = *x;
   }
   return v;
@@ -52,7 +52,7 @@ Eigen::Matrix3d euler_to_ctm(double roll, double pitch, double yaw) {
   const double sr = std::sin(roll), cr = std::cos(roll), sp = std::sin(pitch), cp = std::cos(pitch);
   const double sy = std::sin(yaw), cy = std::cos(yaw);
   Eigen::Matrix3d c;
-  c << cp * cy, cp * sy, -sp,                                 //
+  c << cp * cy, cp * sy, -sp,                                    //
       -cr * sy + sr * sp * cy, cr * cy + sr * sp * sy, sr * cp,  //
       sr * sy + cr * sp * cy, -sr * cy + cr * sp * sy, cr * cp;
   return c;

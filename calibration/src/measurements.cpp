@@ -11,8 +11,8 @@
 namespace ramanbench::calibration {
 
 namespace {
-constexpr std::array<std::string_view, 7> k_columns{"t_s", "laser_phase_rad", "probability", "omega_ref_rad_s",
-                                                    "f_launch_mps2", "f_k_mps2", "kinematic_m"};
+constexpr std::array<std::string_view, 7> k_columns{
+    "t_s", "laser_phase_rad", "probability", "omega_ref_rad_s", "f_launch_mps2", "f_k_mps2", "kinematic_m"};
 }
 
 std::string format_measurements_csv(const MeasurementSet& m) {
@@ -53,15 +53,20 @@ Result<MeasurementSet> parse_measurements_csv(std::string_view text, std::string
       for (std::size_t c = 0; c < k_columns.size(); ++c) {
         bool found = false;
         for (std::size_t i = 0; i < fields.size(); ++i)
-          if (fields[i] == k_columns[c]) { idx[c] = i; found = true; }
-        if (!found) return fail(Errc::parse_error, fmt::format("{}:{}: missing column '{}'", name, ln + 1, k_columns[c]));
+          if (fields[i] == k_columns[c]) {
+            idx[c] = i;
+            found = true;
+          }
+        if (!found)
+          return fail(Errc::parse_error, fmt::format("{}:{}: missing column '{}'", name, ln + 1, k_columns[c]));
       }
       ncols = fields.size();
       have_header = true;
       continue;
     }
     if (fields.size() != ncols)
-      return fail(Errc::parse_error, fmt::format("{}:{}: {} fields, the header has {}", name, ln + 1, fields.size(), ncols));
+      return fail(Errc::parse_error,
+                  fmt::format("{}:{}: {} fields, the header has {}", name, ln + 1, fields.size(), ncols));
     std::array<double, 7> v{};
     for (std::size_t c = 0; c < 7; ++c) {
       const auto x = base::parse_finite(fields[idx[c]]);
@@ -83,12 +88,14 @@ Result<MeasurementSet> parse_measurements_csv(std::string_view text, std::string
   if (!have_header) return fail(Errc::parse_error, fmt::format("{}: no header row", name));
   if (!have_sensor)
     return fail(Errc::parse_error, fmt::format("{}: missing the '# ramanbench simulate-ai: geometry=... T_s=... "
-                                               "cycle_s=...' line", name));
+                                               "cycle_s=...' line",
+                                               name));
   if (m.shots.empty()) return fail(Errc::parse_error, fmt::format("{}: no shots", name));
   for (std::size_t i = 1; i < m.shots.size(); ++i) {
     const double dt = m.shots[i].input.t_s - m.shots[i - 1].input.t_s;
     if (dt > 2.5 * m.cycle_s)
-      return fail(Errc::parse_error, fmt::format("{}: shot {}: gap of {:.6g} s (cycle {:.6g} s)", name, i, dt, m.cycle_s));
+      return fail(Errc::parse_error,
+                  fmt::format("{}: shot {}: gap of {:.6g} s (cycle {:.6g} s)", name, i, dt, m.cycle_s));
   }
   return m;
 }
@@ -105,7 +112,8 @@ Result<void> check_measurements_match(const MeasurementSet& m, const SensorConfi
                                                     to_string(m.geometry), to_string(s.geometry)));
   if (std::abs(m.T_s - s.T_s) > 1e-12 * s.T_s || std::abs(m.cycle_s - s.cycle_s) > 1e-12 * s.cycle_s)
     return fail(Errc::invalid_argument, fmt::format("{}: T_s = {}, cycle_s = {} but the scenario's [sensor] has "
-                                                    "T_s = {}, cycle_s = {}", name, m.T_s, m.cycle_s, s.T_s, s.cycle_s));
+                                                    "T_s = {}, cycle_s = {}",
+                                                    name, m.T_s, m.cycle_s, s.T_s, s.cycle_s));
   return {};
 }
 

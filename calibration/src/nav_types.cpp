@@ -27,7 +27,7 @@ Eigen::Matrix3d euler_to_ctm(double roll_rad, double pitch_rad, double yaw_rad) 
   const double sp = std::sin(pitch_rad), cp = std::cos(pitch_rad);
   const double sy = std::sin(yaw_rad), cy = std::cos(yaw_rad);
   Eigen::Matrix3d c;
-  c << cp * cy, cp * sy, -sp,                                   //
+  c << cp * cy, cp * sy, -sp,                                    //
       -cr * sy + sr * sp * cy, cr * cy + sr * sp * sy, sr * cp,  //
       sr * sy + cr * sp * cy, -sr * cy + cr * sp * sy, cr * cp;
   return c;

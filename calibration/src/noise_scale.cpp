@@ -20,7 +20,9 @@ void NoiseScaleEstimator::add(double innovation, double hph, double r0, double s
   if (weight_ > 0) scale_ = std::clamp(weighted_sum_ / weight_, 1e-4, 1e4);
 }
 
-double NoiseScaleEstimator::scale_sigma() const { return weight_ > 0 ? scale_ * std::sqrt(2.0 / weight_) : std::numeric_limits<double>::infinity(); }
+double NoiseScaleEstimator::scale_sigma() const {
+  return weight_ > 0 ? scale_ * std::sqrt(2.0 / weight_) : std::numeric_limits<double>::infinity();
+}
 
 double NoiseScaleEstimator::sigma_ratio() const { return std::sqrt(scale_); }
 

@@ -65,8 +65,9 @@ Result<std::vector<double>> axis_rate_from_attitude(std::span<const double> t_s,
                                                     std::span<const Eigen::Vector3d> omega_in_ned) {
   if (omega_in_ned.size() != t_s.size())
     return fail(Errc::invalid_argument, "orientation: need one omega_in per attitude sample");
-  return axis_rate_impl(t_s, euler_rad, axis_b,
-                        [&](std::size_t k) -> Eigen::Vector3d { return 0.5 * (omega_in_ned[k - 1] + omega_in_ned[k]); });
+  return axis_rate_impl(t_s, euler_rad, axis_b, [&](std::size_t k) -> Eigen::Vector3d {
+    return 0.5 * (omega_in_ned[k - 1] + omega_in_ned[k]);
+  });
 }
 
 std::vector<double> integrate_rate(std::span<const double> t_s, std::span<const double> rate_rad_s, double angle0_rad) {

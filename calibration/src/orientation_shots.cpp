@@ -103,14 +103,16 @@ Result<ShotOrientationMonteCarlo> shot_orientation_monte_carlo(const Trajectory&
       s_cal += (th_cal - th_ref) * (th_cal - th_ref);
       s_unc += (th_unc - th_ref) * (th_unc - th_ref);
     }
-    if (used < 2) return fail(Errc::invalid_argument, "orientation: fewer than 2 shots at mid-fringe on this trajectory");
+    if (used < 2)
+      return fail(Errc::invalid_argument, "orientation: fewer than 2 shots at mid-fringe on this trajectory");
     const double n = static_cast<double>(used);
     ShotOrientation o;
     o.rms_calibrated_rad = std::sqrt(s_cal / n);
     o.rms_uncalibrated_rad = std::sqrt(s_unc / n);
     o.end_calibrated_rad = th_cal - th_ref;
     o.end_uncalibrated_rad = th_unc - th_ref;
-    o.improvement_pct = o.rms_uncalibrated_rad > 0 ? 100.0 * (1.0 - o.rms_calibrated_rad / o.rms_uncalibrated_rad) : 0.0;
+    o.improvement_pct =
+        o.rms_uncalibrated_rad > 0 ? 100.0 * (1.0 - o.rms_calibrated_rad / o.rms_uncalibrated_rad) : 0.0;
     mc.runs.push_back(o);
   }
   std::vector<double> gains, cal, unc;

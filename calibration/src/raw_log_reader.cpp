@@ -39,7 +39,8 @@ Result<std::string> read_gzip_file(const std::filesystem::path& path) {
   auto raw = read_file(path);
   if (!raw) return tl::unexpected(raw.error());
   const std::string name = path.string();
-  if (raw->size() < 18 || static_cast<unsigned char>((*raw)[0]) != 0x1f || static_cast<unsigned char>((*raw)[1]) != 0x8b)
+  if (raw->size() < 18 || static_cast<unsigned char>((*raw)[0]) != 0x1f ||
+      static_cast<unsigned char>((*raw)[1]) != 0x8b)
     return fail(Errc::parse_error, fmt::format("{}: not a gzip file", name));
   z_stream z{};
   if (inflateInit2(&z, 16 + MAX_WBITS) != Z_OK) return fail(Errc::io_error, fmt::format("{}: zlib init failed", name));
@@ -77,13 +78,13 @@ Result<TimeTag> parse_time_tag(std::string_view b, std::string_view name) {
   const auto sec_int = little_endian_at<std::uint32_t>(b, k_tag_header_bytes + 4);
   const double sec_frac = little_endian_at<double>(b, k_tag_header_bytes + 8);
   if (!std::isfinite(sec_frac) || sec_frac < 0 || sec_frac >= 1 || sec_int < k_gps_epoch_unix_s)
-    return fail(Errc::parse_error, fmt::format("{}: bad GPST start in the tag header (time {}, sec {})", name, sec_int,
-                                               sec_frac));
+    return fail(Errc::parse_error,
+                fmt::format("{}: bad GPST start in the tag header (time {}, sec {})", name, sec_int, sec_frac));
   t.start_gpst_s = static_cast<double>(sec_int) + sec_frac;
   const std::size_t rest = b.size() - k_tag_fixed_bytes;
   if (rest % 8 != 0)
-    return fail(Errc::parse_error, fmt::format("{}: {} bytes after the header, not whole (tick, position) pairs", name,
-                                               rest));
+    return fail(Errc::parse_error,
+                fmt::format("{}: {} bytes after the header, not whole (tick, position) pairs", name, rest));
   t.pairs.resize(rest / 8);
   for (std::size_t i = 0; i < t.pairs.size(); ++i) {
     t.pairs[i].tick_ms = little_endian_at<std::uint32_t>(b, k_tag_fixed_bytes + 8 * i);
@@ -122,14 +123,15 @@ Result<RawImuLog> convert_raw_imu(std::string_view text, const TimeTag& tag, std
       double x = 0;
       const auto [ptr, ec] = std::from_chars(line.data() + p, line.data() + e, x);
       if (ec != std::errc() || ptr != line.data() + e || !std::isfinite(x))
-        return fail(Errc::parse_error, fmt::format("{}:{}: field {} is not a finite number (need ax,ay,az,gx,gy,gz,tick)",
-                                                   name, line_no, i + 1));
+        return fail(
+            Errc::parse_error,
+            fmt::format("{}:{}: field {} is not a finite number (need ax,ay,az,gx,gy,gz,tick)", name, line_no, i + 1));
       (i < 6 ? r.v[i] : r.tick) = x;
       p = e + 1;
     }
     if (i != 7 || p <= line.size())
-      return fail(Errc::parse_error, fmt::format("{}:{}: expected 7 comma-separated numbers (ax,ay,az,gx,gy,gz,tick)",
-                                                 name, line_no));
+      return fail(Errc::parse_error,
+                  fmt::format("{}:{}: expected 7 comma-separated numbers (ax,ay,az,gx,gy,gz,tick)", name, line_no));
     rows.push_back(r);
   }
   if (rows.size() < 2) return fail(Errc::parse_error, fmt::format("{}: fewer than 2 IMU rows", name));
@@ -143,7 +145,8 @@ Result<RawImuLog> convert_raw_imu(std::string_view text, const TimeTag& tag, std
   log.stretch = tag.duration_s() / span_s;
   if (std::abs(log.stretch - 1.0) > 0.01)
     return fail(Errc::parse_error, fmt::format("{}: the IMU tick span {:.3f} s and the tag duration {:.3f} s differ by "
-                                               "more than 1 %: wrong tag file?", name, span_s, tag.duration_s()));
+                                               "more than 1 %: wrong tag file?",
+                                               name, span_s, tag.duration_s()));
   log.start_gpst_s = tag.start_gpst_s;
   log.gps_week = static_cast<int>(std::floor((tag.start_gpst_s - k_gps_epoch_unix_s) / k_week_s));
   log.records.reserve(rows.size());
@@ -152,11 +155,11 @@ Result<RawImuLog> convert_raw_imu(std::string_view text, const TimeTag& tag, std
   const double sow0 = std::fmod(tag.start_gpst_s - k_gps_epoch_unix_s, k_week_s);
   for (const Row& r : rows) {
     const double sow = std::fmod(sow0 + 1e-3 * (r.tick - tick0) * log.stretch, k_week_s);
-    log.records.push_back(ImuRecord{sow,
-                                    {r.v[3] * k_rad_per_deg, r.v[4] * k_rad_per_deg, r.v[5] * k_rad_per_deg},
-                                    {r.v[0] * k_drive0708_g0_m_s2, r.v[1] * k_drive0708_g0_m_s2,
-                                     r.v[2] * k_drive0708_g0_m_s2},
-                                    r.line});
+    log.records.push_back(
+        ImuRecord{sow,
+                  {r.v[3] * k_rad_per_deg, r.v[4] * k_rad_per_deg, r.v[5] * k_rad_per_deg},
+                  {r.v[0] * k_drive0708_g0_m_s2, r.v[1] * k_drive0708_g0_m_s2, r.v[2] * k_drive0708_g0_m_s2},
+                  r.line});
   }
   return log;
 }
@@ -171,8 +174,8 @@ Result<RawImuLog> read_raw_imu(const std::filesystem::path& csv_gz) {
   const auto tag_path = time_tag_path_for(csv_gz);
   std::error_code ec;
   if (!std::filesystem::exists(tag_path, ec))
-    return fail(Errc::not_found, fmt::format("{}: time-tag file {} not found beside it", csv_gz.string(),
-                                             tag_path.string()));
+    return fail(Errc::not_found,
+                fmt::format("{}: time-tag file {} not found beside it", csv_gz.string(), tag_path.string()));
   auto tag_bytes = read_gzip_file(tag_path);
   if (!tag_bytes) return tl::unexpected(tag_bytes.error());
   auto tag = parse_time_tag(*tag_bytes, tag_path.string());

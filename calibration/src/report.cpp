@@ -44,7 +44,8 @@ GeometrySensitivity sensitivity_of(Geometry g, double k_nom, double k_hat, doubl
   // Rate noise dphi_n sqrt(T_c) / S falls as 1/k: nominal / estimated = k_hat / k_nom.
   s.rate_noise_rad_s_per_sqrt_hz.nominal = phase_noise * std::sqrt(cycle_s) / s.rate_rad_per_rad_s.nominal;
   s.rate_noise_rad_s_per_sqrt_hz.estimated = phase_noise * std::sqrt(cycle_s) / s.rate_rad_per_rad_s.estimated;
-  s.rate_noise_rad_s_per_sqrt_hz.ratio = s.rate_noise_rad_s_per_sqrt_hz.estimated / s.rate_noise_rad_s_per_sqrt_hz.nominal;
+  s.rate_noise_rad_s_per_sqrt_hz.ratio =
+      s.rate_noise_rad_s_per_sqrt_hz.estimated / s.rate_noise_rad_s_per_sqrt_hz.nominal;
   s.rate_noise_rad_s_per_sqrt_hz.ratio_sigma = s.rate_noise_rad_s_per_sqrt_hz.ratio * k_sigma / k_hat;
   return s;
 }
@@ -86,10 +87,11 @@ CalibrationReport make_report(const CascadeResult& r, const MeasurementSet& m, c
   rep.noise_adaptive = r.noise_adaptive;
   rep.assumed_noise = sc.filter.assumed_noise;
   if (r.noise_adaptive && (r.noise_scale < 0.7 || r.noise_scale > 1.4))
-    rep.warnings.push_back(fmt::format("the read-out noise is {:.2f} +- {:.2f} times the [filter] assumption "
-                                       "(probability_sigma {:g}, atom_number {:g}): revise it; the estimates use the measured noise",
-                                       r.noise_scale, r.noise_scale_sigma, sc.filter.assumed_noise.probability_sigma,
-                                       sc.filter.assumed_noise.atom_number));
+    rep.warnings.push_back(
+        fmt::format("the read-out noise is {:.2f} +- {:.2f} times the [filter] assumption "
+                    "(probability_sigma {:g}, atom_number {:g}): revise it; the estimates use the measured noise",
+                    r.noise_scale, r.noise_scale_sigma, sc.filter.assumed_noise.probability_sigma,
+                    sc.filter.assumed_noise.atom_number));
   rep.has_truth = sc.truth.has_value();
   const auto last_v = r.value.empty() ? r.prior_value : r.value.back();
   const auto last_s = r.sigma.empty() ? r.prior_sigma : r.sigma.back();
@@ -115,9 +117,11 @@ CalibrationReport make_report(const CascadeResult& r, const MeasurementSet& m, c
     P << r.P1, r.P12, r.P12.transpose(), r.P2;
     const int b = 2;
     for (int s = 0; s < 12; ++s) {
-      const int param = s < 3 ? k_ekf1_param[static_cast<std::size_t>(s)] : k_ekf2_param[static_cast<std::size_t>(s - 3)];
+      const int param =
+          s < 3 ? k_ekf1_param[static_cast<std::size_t>(s)] : k_ekf2_param[static_cast<std::size_t>(s - 3)];
       const double d = P(s, s) * P(b, b);
-      if (d > 0 && std::isfinite(d)) rep.parameters[static_cast<std::size_t>(param)].correlation_with_bias = P(s, b) / std::sqrt(d);
+      if (d > 0 && std::isfinite(d))
+        rep.parameters[static_cast<std::size_t>(param)].correlation_with_bias = P(s, b) / std::sqrt(d);
     }
   }
   if (sc.truth && !r.value.empty()) {
@@ -136,7 +140,8 @@ CalibrationReport make_report(const CascadeResult& r, const MeasurementSet& m, c
   rep.lambda_opt_nm = {lambda_nm, lambda_nm * rep.k_eff_per_m.sigma / rep.k_eff_per_m.value};
   // One laser of the pair: k_hat = k1 + k2 with k2 = k1 - (omega_HFS + delta) / c.
   const double k1 = 0.5 * (rep.k_eff_per_m.value + k_two_pi * (k_hfs_hz + last_v[1]) / k_speed_of_light_mps);
-  rep.lambda_single_laser_nm = {k_two_pi / k1 * 1e9, k_two_pi / k1 * 1e9 * rep.k_eff_per_m.sigma / rep.k_eff_per_m.value};
+  rep.lambda_single_laser_nm = {k_two_pi / k1 * 1e9,
+                                k_two_pi / k1 * 1e9 * rep.k_eff_per_m.sigma / rep.k_eff_per_m.value};
   rep.bias_rad_s = {last_v[11], last_s[11]};
   rep.plausibility = judge_wavelength(lambda_nm, rep.eps_k.value, rep.eps_k.sigma, sc.filter);
 
@@ -162,7 +167,8 @@ CalibrationReport make_report(const CascadeResult& r, const MeasurementSet& m, c
                                    sr.velocity_mps, sr.g_mps2, sr.cycle_s, phase_noise);
   sr.butterfly = sensitivity_of(Geometry::butterfly, k_nom, rep.k_eff_per_m.value, rep.k_eff_per_m.sigma, sr.T_s,
                                 sr.velocity_mps, sr.g_mps2, sr.cycle_s, phase_noise);
-  sr.butterfly_over_mach_zehnder = sr.butterfly.rate_rad_per_rad_s.estimated / sr.mach_zehnder.rate_rad_per_rad_s.estimated;
+  sr.butterfly_over_mach_zehnder =
+      sr.butterfly.rate_rad_per_rad_s.estimated / sr.mach_zehnder.rate_rad_per_rad_s.estimated;
 
   const auto& kp = rep.parameters[0];
   if (r.status == CascadeStatus::converged && !kp.calibrated) {
@@ -209,7 +215,8 @@ std::string report_json(const CalibrationReport& rep) {
     params[p.name] = e;
     if (p.truth) {
       const double err = p.estimate.value - *p.truth;
-      truth[p.name] = json{{"truth", *p.truth}, {"error", err},
+      truth[p.name] = json{{"truth", *p.truth},
+                           {"error", err},
                            {"error_sigmas", p.estimate.sigma > 0 ? json(err / p.estimate.sigma) : json(nullptr)},
                            {"reached_at_s", p.reached_truth_at_s ? json(*p.reached_truth_at_s) : json(nullptr)}};
     }
@@ -229,21 +236,22 @@ std::string report_json(const CalibrationReport& rep) {
                           {"butterfly", geo(s.butterfly, "jerk_scale_factor_rad_per_mps3")},
                           {"butterfly_over_mach_zehnder", s.butterfly_over_mach_zehnder}};
   const double n = static_cast<double>(std::max<std::size_t>(rep.shots, 1));
-  j["consistency"] = json{{"mean_nis", rep.mean_nis},
-                          {"nis_bounds_95", {rep.nis_bounds.first, rep.nis_bounds.second}},
-                          {"nis_inside_bounds", rep.mean_nis >= rep.nis_bounds.first && rep.mean_nis <= rep.nis_bounds.second},
-                          {"shots", rep.shots},
-                          {"updated", rep.updated},
-                          {"gated", rep.gated},
-                          {"ambiguous", rep.ambiguous},
-                          {"gated_fraction", static_cast<double>(rep.gated) / n},
-                          {"ambiguous_fraction", static_cast<double>(rep.ambiguous) / n},
-                          {"max_phase_sigma_rad", rep.max_phase_sigma_rad},
-                          {"noise_scale", json{{"value", rep.noise_scale.value},
-                                               {"sigma", rep.noise_scale.sigma},
-                                               {"adaptive", rep.noise_adaptive},
-                                               {"assumed", json{{"probability_sigma", rep.assumed_noise.probability_sigma},
-                                                                {"atom_number", rep.assumed_noise.atom_number}}}}}};
+  j["consistency"] =
+      json{{"mean_nis", rep.mean_nis},
+           {"nis_bounds_95", {rep.nis_bounds.first, rep.nis_bounds.second}},
+           {"nis_inside_bounds", rep.mean_nis >= rep.nis_bounds.first && rep.mean_nis <= rep.nis_bounds.second},
+           {"shots", rep.shots},
+           {"updated", rep.updated},
+           {"gated", rep.gated},
+           {"ambiguous", rep.ambiguous},
+           {"gated_fraction", static_cast<double>(rep.gated) / n},
+           {"ambiguous_fraction", static_cast<double>(rep.ambiguous) / n},
+           {"max_phase_sigma_rad", rep.max_phase_sigma_rad},
+           {"noise_scale", json{{"value", rep.noise_scale.value},
+                                {"sigma", rep.noise_scale.sigma},
+                                {"adaptive", rep.noise_adaptive},
+                                {"assumed", json{{"probability_sigma", rep.assumed_noise.probability_sigma},
+                                                 {"atom_number", rep.assumed_noise.atom_number}}}}}};
   if (!rep.warnings.empty()) j["warnings"] = rep.warnings;
   if (rep.final_nees) {
     j["consistency"]["final_nees"] = *rep.final_nees;

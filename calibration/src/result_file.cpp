@@ -26,7 +26,8 @@ struct Reader {
   Result<std::optional<double>> number(const json& j, const char* key, const std::string& dotted) const {
     const auto it = j.find(key);
     if (it == j.end() || it->is_null()) return std::optional<double>{};
-    if (!it->is_number() || !std::isfinite(it->get<double>())) return tl::unexpected(bad(dotted, "is not a finite number"));
+    if (!it->is_number() || !std::isfinite(it->get<double>()))
+      return tl::unexpected(bad(dotted, "is not a finite number"));
     return std::optional<double>(it->get<double>());
   }
   // An optional {"value", "sigma"} object at j[key]; present, it needs both.
@@ -68,7 +69,8 @@ Result<CalibrationResult> read_result(const std::filesystem::path& path) {
   } catch (const json::exception& e) {
     return fail(Errc::parse_error, fmt::format("{}: not JSON: {}", file, e.what()));
   }
-  if (!j.is_object()) return fail(Errc::parse_error, fmt::format("{}: not a calibration result (no JSON object)", file));
+  if (!j.is_object())
+    return fail(Errc::parse_error, fmt::format("{}: not a calibration result (no JSON object)", file));
   const Reader in{file};
   CalibrationResult r;
   r.file = path;

@@ -80,9 +80,18 @@ class Parser {
 }  // namespace
 
 std::array<double, 12> to_file_units(const ModelParams<double>& p) {
-  return {p.k_eff_per_m, p.two_photon_detuning_rad_s / k_hz, p.one_photon_detuning_rad_s / k_hz,
-          p.rabi_frequency_rad_s / k_hz, p.laser_phase_rad, p.contrast, p.offset, p.pulse_length_error,
-          p.residual_acceleration_mps2, p.velocity_mps, p.position_m, p.bias_rad_s};
+  return {p.k_eff_per_m,
+          p.two_photon_detuning_rad_s / k_hz,
+          p.one_photon_detuning_rad_s / k_hz,
+          p.rabi_frequency_rad_s / k_hz,
+          p.laser_phase_rad,
+          p.contrast,
+          p.offset,
+          p.pulse_length_error,
+          p.residual_acceleration_mps2,
+          p.velocity_mps,
+          p.position_m,
+          p.bias_rad_s};
 }
 
 ModelParams<double> from_file_units(const std::array<double, 12>& v) {
@@ -93,8 +102,8 @@ Scenario default_scenario(Geometry g) {
   Scenario s;
   s.sensor.geometry = g;
   s.nominal = from_file_units({k_nominal_k_eff_per_m, 0, 1e9, 50e3, 0, 0.4, 0.5, 0, 0, 0.3, 0, 0});
-  s.nominal_sigma = from_file_units({1e-5 * k_nominal_k_eff_per_m, 100, 1e7, 150, 3e-3, 0.05, 0.02, 0.003, 1e-5,
-                                     1e-3, 1e-3, 1e-6});
+  s.nominal_sigma =
+      from_file_units({1e-5 * k_nominal_k_eff_per_m, 100, 1e7, 150, 3e-3, 0.05, 0.02, 0.003, 1e-5, 1e-3, 1e-3, 1e-6});
   return s;
 }
 
@@ -136,12 +145,19 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
     };
     Result<void> r{};
     if (k == "geometry") continue;
-    if (k == "T_s") r = num(sc.sensor.T_s, 0, 2, "must be in (0, 2] s");
-    else if (k == "cycle_s") r = num(sc.sensor.cycle_s, 0, 100, "must be in (0, 100] s");
-    else if (k == "launch_velocity_mps") r = num(sc.sensor.launch_velocity_mps, -1e-300, 100, "must be in [0, 100] m/s");
-    else if (k == "pi2_pulse_s") { r = num(sc.sensor.pi2_pulse_s, 0, 1e-2, "must be in (0, 10 ms]"); pulse_given = true; }
-    else if (k == "intensity_ratio") r = num(sc.sensor.intensity_ratio, 0, 100, "must be in (0, 100]");
-    else if (k == "gravity_gradient_per_s2") r = num(sc.sensor.gravity_gradient_per_s2, -1, 1, "must be in (-1, 1] 1/s^2");
+    if (k == "T_s")
+      r = num(sc.sensor.T_s, 0, 2, "must be in (0, 2] s");
+    else if (k == "cycle_s")
+      r = num(sc.sensor.cycle_s, 0, 100, "must be in (0, 100] s");
+    else if (k == "launch_velocity_mps")
+      r = num(sc.sensor.launch_velocity_mps, -1e-300, 100, "must be in [0, 100] m/s");
+    else if (k == "pi2_pulse_s") {
+      r = num(sc.sensor.pi2_pulse_s, 0, 1e-2, "must be in (0, 10 ms]");
+      pulse_given = true;
+    } else if (k == "intensity_ratio")
+      r = num(sc.sensor.intensity_ratio, 0, 100, "must be in (0, 100]");
+    else if (k == "gravity_gradient_per_s2")
+      r = num(sc.sensor.gravity_gradient_per_s2, -1, 1, "must be in (-1, 1] 1/s^2");
     else if (k == "axis" || k == "launch_axis") {
       auto v = ps.vector3(node, "sensor", k);
       if (!v) return tl::unexpected(v.error());
@@ -175,8 +191,8 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
   sc.sensor.k_axis = sc.sensor.axis.cross(sc.sensor.launch_axis).normalized();
   if (sc.sensor.cycle_s < 2.0 * sc.sensor.T_s) {
     const auto* n = sensor_tbl->get("cycle_s");
-    return ps.error(n ? *n : root, "sensor", "cycle_s", fmt::format("= {}: shorter than the sequence 2T = {} s",
-                                                                    sc.sensor.cycle_s, 2 * sc.sensor.T_s));
+    return ps.error(n ? *n : root, "sensor", "cycle_s",
+                    fmt::format("= {}: shorter than the sequence 2T = {} s", sc.sensor.cycle_s, 2 * sc.sensor.T_s));
   }
   sc.nominal.velocity_mps = sc.sensor.launch_velocity_mps;
 
@@ -265,7 +281,8 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
   }
   if (sc.noise.probability_sigma <= 0 && sc.noise.atom_number <= 0)
     return fail(Errc::invalid_argument, fmt::format("{}: [noise] probability_sigma: must be positive when "
-                                                    "atom_number is 0 (a noise-free read-out cannot be filtered)", name));
+                                                    "atom_number is 0 (a noise-free read-out cannot be filtered)",
+                                                    name));
 
   // [filter]
   if (const auto* tbl = root["filter"].as_table()) {
@@ -274,9 +291,12 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
       const std::string_view k = key.str();
       if (k == "coupling") {
         const auto v = node.value<std::string>();
-        if (v && *v == "schmidt") sc.filter.coupling = Coupling::schmidt;
-        else if (v && *v == "consider") sc.filter.coupling = Coupling::consider;
-        else return ps.error(node, "filter", k, "must be \"schmidt\" or \"consider\"");
+        if (v && *v == "schmidt")
+          sc.filter.coupling = Coupling::schmidt;
+        else if (v && *v == "consider")
+          sc.filter.coupling = Coupling::consider;
+        else
+          return ps.error(node, "filter", k, "must be \"schmidt\" or \"consider\"");
         continue;
       }
       if (k == "gauss_markov" || k == "adaptive_noise") {
@@ -287,7 +307,8 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
       auto v = ps.number(node, "filter", k);
       if (!v) return tl::unexpected(v.error());
       auto set = [&](double& out, double lo, double hi) -> Result<void> {
-        if (!(*v > lo && *v <= hi)) return ps.error(node, "filter", k, fmt::format("= {}: must be in ({}, {}]", *v, lo, hi));
+        if (!(*v > lo && *v <= hi))
+          return ps.error(node, "filter", k, fmt::format("= {}: must be in ({}, {}]", *v, lo, hi));
         out = *v;
         return {};
       };
@@ -301,31 +322,43 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
       } else if (k == "laser_phase_sigma_rad") {
         if (!(*v >= 0 && *v <= 1)) return ps.error(node, "filter", k, fmt::format("= {}: must be in [0, 1] rad", *v));
         sc.filter.laser_phase_sigma_rad = *v;
-      } else if (k == "noise_prior_shots") r = set(sc.filter.noise_prior_shots, 0, 1e9);
-      else if (k == "max_noise_scale") r = set(sc.filter.max_noise_scale, 1, 1e3);
+      } else if (k == "noise_prior_shots")
+        r = set(sc.filter.noise_prior_shots, 0, 1e9);
+      else if (k == "max_noise_scale")
+        r = set(sc.filter.max_noise_scale, 1, 1e3);
       else if (k == "reference_rate_sigma_rad_s" || k == "reference_bias_walk_rad_s_per_sqrt_s") {
         if (!(*v >= 0 && *v <= 1)) return ps.error(node, "filter", k, fmt::format("= {}: must be in [0, 1]", *v));
         (k == "reference_rate_sigma_rad_s" ? sc.filter.reference_rate_sigma_rad_s
                                            : sc.filter.reference_bias_walk_rad_s_per_sqrt_s) = *v;
-      }
-      else if (k == "process_noise") r = set(sc.filter.process_noise, 0, 1);
-      else if (k == "imu_step_s") r = set(sc.filter.imu_step_s, 0, 10);
-      else if (k == "gate_nis") r = set(sc.filter.gate_nis, 1, 1e6);
-      else if (k == "ambiguity_phase_sigma_rad") r = set(sc.filter.ambiguity_phase_sigma_rad, 0, 3.2);
-      else if (k == "max_gated_fraction") r = set(sc.filter.max_gated_fraction, 0, 1);
-      else if (k == "plausible_eps_max") r = set(sc.filter.plausible_eps_max, 0, 1);
-      else if (k == "plausible_band_nm") r = set(sc.filter.plausible_band_nm, 0, 1000);
+      } else if (k == "process_noise")
+        r = set(sc.filter.process_noise, 0, 1);
+      else if (k == "imu_step_s")
+        r = set(sc.filter.imu_step_s, 0, 10);
+      else if (k == "gate_nis")
+        r = set(sc.filter.gate_nis, 1, 1e6);
+      else if (k == "ambiguity_phase_sigma_rad")
+        r = set(sc.filter.ambiguity_phase_sigma_rad, 0, 3.2);
+      else if (k == "max_gated_fraction")
+        r = set(sc.filter.max_gated_fraction, 0, 1);
+      else if (k == "plausible_eps_max")
+        r = set(sc.filter.plausible_eps_max, 0, 1);
+      else if (k == "plausible_band_nm")
+        r = set(sc.filter.plausible_band_nm, 0, 1000);
       else
-        return ps.error(node, "filter", k,
-                        "unknown key (probability_sigma, atom_number, laser_phase_sigma_rad, adaptive_noise, "
-                        "noise_prior_shots, max_noise_scale, reference_rate_sigma_rad_s, reference_bias_walk_rad_s_per_sqrt_s, coupling, process_noise, gauss_markov, imu_step_s, gate_nis, "
-                        "ambiguity_phase_sigma_rad, max_gated_fraction, plausible_eps_max, plausible_band_nm)");
+        return ps.error(
+            node, "filter", k,
+            "unknown key (probability_sigma, atom_number, laser_phase_sigma_rad, adaptive_noise, "
+            "noise_prior_shots, max_noise_scale, reference_rate_sigma_rad_s, reference_bias_walk_rad_s_per_sqrt_s, "
+            "coupling, process_noise, gauss_markov, imu_step_s, gate_nis, "
+            "ambiguity_phase_sigma_rad, max_gated_fraction, plausible_eps_max, plausible_band_nm)");
       if (!r) return tl::unexpected(r.error());
     }
   }
   if (sc.filter.assumed_noise.probability_sigma <= 0 && sc.filter.assumed_noise.atom_number <= 0)
-    return fail(Errc::invalid_argument, fmt::format("{}: [filter] probability_sigma: must be positive when atom_number "
-                                                    "is 0 (a filter that assumes a noise-free read-out cannot weigh shots)", name));
+    return fail(Errc::invalid_argument,
+                fmt::format("{}: [filter] probability_sigma: must be positive when atom_number "
+                            "is 0 (a filter that assumes a noise-free read-out cannot weigh shots)",
+                            name));
   return sc;
 }
 

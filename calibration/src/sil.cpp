@@ -61,7 +61,10 @@ ShotInput shot_input_at(const Trajectory& traj, const SensorConfig& sensor, doub
   add_pulse(grid.front());
   for (std::size_t j = 1; j < grid.size(); ++j) {
     const double ta = grid[j - 1], tb = grid[j], h = tb - ta;
-    if (h <= 0) { add_pulse(tb); continue; }
+    if (h <= 0) {
+      add_pulse(tb);
+      continue;
+    }
     const Eigen::Vector3d wa = interp(traj.t_s, traj.omega_rad_s, ta), wb = interp(traj.t_s, traj.omega_rad_s, tb);
     const Eigen::Vector3d fa = interp(traj.t_s, traj.f_mps2, ta), fb = interp(traj.t_s, traj.f_mps2, tb);
     omega_int += 0.5 * h * sensor.axis.dot(wa + wb);
@@ -108,9 +111,10 @@ Result<MeasurementSet> simulate_measurements(const Trajectory& traj, const Scena
     t_first = std::max(t_first, reference->t_s.front());
     t_last = std::min(t_last, reference->t_s.back());
     if (!(t_last > t_first))
-      return fail(Errc::invalid_argument, fmt::format("reference: covers {:.3f} ... {:.3f} s, which does not overlap the "
-                                                      "trajectory's {:.3f} ... {:.3f} s", reference->t_s.front(),
-                                                      reference->t_s.back(), traj.t_s.front(), traj.t_s.back()));
+      return fail(Errc::invalid_argument,
+                  fmt::format("reference: covers {:.3f} ... {:.3f} s, which does not overlap the "
+                              "trajectory's {:.3f} ... {:.3f} s",
+                              reference->t_s.front(), reference->t_s.back(), traj.t_s.front(), traj.t_s.back()));
   }
   // Laser-phase jitter: first-order Gauss-Markov (tau 10 s) about the true offset, the
   // process EKF2 assumes for phi_L; it starts from its stationary distribution.
@@ -126,7 +130,9 @@ Result<MeasurementSet> simulate_measurements(const Trajectory& traj, const Scena
     s.input = reference ? shot_input_at(*reference, sc.sensor, t0) : world;
     s.input.commanded_phase_rad = commanded_phase(model, sc.nominal, s.input, k);
     world.commanded_phase_rad = s.input.commanded_phase_rad;
-    if (k > 0) jitter = phase_phi * jitter + sc.noise.laser_phase_sigma_rad * std::sqrt(1 - phase_phi * phase_phi) * noise.next();
+    if (k > 0)
+      jitter =
+          phase_phi * jitter + sc.noise.laser_phase_sigma_rad * std::sqrt(1 - phase_phi * phase_phi) * noise.next();
     truth.laser_phase_rad = sc.truth->laser_phase_rad + jitter;
     const double p = model.probability(truth, world);
     double var = sc.noise.probability_sigma * sc.noise.probability_sigma;
@@ -135,8 +141,8 @@ Result<MeasurementSet> simulate_measurements(const Trajectory& traj, const Scena
     m.shots.push_back(s);
   }
   if (m.shots.empty())
-    return fail(Errc::invalid_argument, fmt::format("trajectory: {} s is shorter than one sequence of {} s",
-                                                    t_last - t_first, dur));
+    return fail(Errc::invalid_argument,
+                fmt::format("trajectory: {} s is shorter than one sequence of {} s", t_last - t_first, dur));
   return m;
 }
 

@@ -23,8 +23,8 @@ Result<void> check_times(const std::vector<double>& t, std::string_view name, co
   for (std::size_t i = 1; i < t.size(); ++i) {
     dt[i - 1] = t[i] - t[i - 1];
     if (!(dt[i - 1] > 0))
-      return fail(Errc::parse_error, fmt::format("{}:{}: time not increasing (t = {} after {})", name, line_of(i),
-                                                 t[i], t[i - 1]));
+      return fail(Errc::parse_error,
+                  fmt::format("{}:{}: time not increasing (t = {} after {})", name, line_of(i), t[i], t[i - 1]));
   }
   std::vector<double> sorted = dt;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
@@ -56,7 +56,8 @@ Result<Trajectory> parse_trajectory_csv(std::string_view text, std::string_view 
     idx[c] = find(k_required[c]);
     if (idx[c] < 0)
       return fail(Errc::parse_error, fmt::format("{}:{}: missing column '{}' (need t, omega_x, omega_y, omega_z, "
-                                                 "f_x, f_y, f_z)", name, header_line + 1, k_required[c]));
+                                                 "f_x, f_y, f_z)",
+                                                 name, header_line + 1, k_required[c]));
   }
   std::array<int, 3> att{find(k_attitude[0]), find(k_attitude[1]), find(k_attitude[2])};
   const bool has_att = att[0] >= 0 && att[1] >= 0 && att[2] >= 0;
@@ -70,8 +71,8 @@ Result<Trajectory> parse_trajectory_csv(std::string_view text, std::string_view 
     if (raw.empty() || raw.front() == '#') continue;
     const auto fields = base::split_on(raw, ',');
     if (fields.size() != header.size())
-      return fail(Errc::parse_error, fmt::format("{}:{}: {} fields, the header has {}", name, ln + 1, fields.size(),
-                                                 header.size()));
+      return fail(Errc::parse_error,
+                  fmt::format("{}:{}: {} fields, the header has {}", name, ln + 1, fields.size(), header.size()));
     std::array<double, 7> v{};
     for (std::size_t c = 0; c < 7; ++c) {
       const auto x = base::parse_finite(fields[static_cast<std::size_t>(idx[c])]);
@@ -88,8 +89,8 @@ Result<Trajectory> parse_trajectory_csv(std::string_view text, std::string_view 
       for (std::size_t c = 0; c < 3; ++c) {
         const auto x = base::parse_finite(fields[static_cast<std::size_t>(att[c])]);
         if (!x)
-          return fail(Errc::parse_error, fmt::format("{}:{}: column '{}': not a finite number", name, ln + 1,
-                                                     k_attitude[c]));
+          return fail(Errc::parse_error,
+                      fmt::format("{}:{}: column '{}': not a finite number", name, ln + 1, k_attitude[c]));
         r[static_cast<Eigen::Index>(c)] = *x;
       }
       traj.rpy_rad.push_back(r);

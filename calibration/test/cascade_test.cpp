@@ -58,7 +58,8 @@ struct MonteCarlo {
   std::size_t nis_shots = 0;
 };
 
-MonteCarlo monte_carlo(const char* file, int runs, double seconds, double noise_mismatch = 1.0, bool draw_phase = false) {
+MonteCarlo monte_carlo(const char* file, int runs, double seconds, double noise_mismatch = 1.0,
+                       bool draw_phase = false) {
   const Trajectory& traj = drive(seconds);
   MonteCarlo mc;
   for (int run = 0; run < runs; ++run) {
@@ -93,7 +94,8 @@ MonteCarlo monte_carlo(const char* file, int runs, double seconds, double noise_
 void expect_accurate(const MonteCarlo& mc, const char* what) {
   for (std::size_t i = 0; i < mc.inside.size(); ++i)
     EXPECT_GE(mc.inside[i], static_cast<int>(std::ceil(0.95 * mc.runs)))
-        << what << ": " << k_parameter_names[i] << " within 3 sigma in " << mc.inside[i] << " of " << mc.runs << " runs";
+        << what << ": " << k_parameter_names[i] << " within 3 sigma in " << mc.inside[i] << " of " << mc.runs
+        << " runs";
   EXPECT_GE(mc.nis_inside, static_cast<int>(std::ceil(0.9 * mc.runs))) << what << ": runs with mean NIS in bounds";
   const auto pooled = chi2_mean_bounds(static_cast<double>(mc.nis_shots), 1.0);
   const double mean = mc.nis_sum / static_cast<double>(mc.nis_shots);
@@ -123,16 +125,20 @@ void expect_honest_under_mismatch(const char* file, const char* what) {
     for (std::size_t i : {std::size_t{0}, std::size_t{11}})
       EXPECT_GE(mc.inside[i], 95) << label << ": " << k_parameter_names[i] << " within 3 sigma in " << mc.inside[i]
                                   << " of " << mc.runs << " runs";
-    EXPECT_GE(mc.scale_within_25pct, 95) << label << ": noise scale within 25 % in " << mc.scale_within_25pct << " of " << mc.runs;
+    EXPECT_GE(mc.scale_within_25pct, 95) << label << ": noise scale within 25 % in " << mc.scale_within_25pct << " of "
+                                         << mc.runs;
     double mean = 0;
     for (double v : mc.scales) mean += v / static_cast<double>(mc.scales.size());
-    ::testing::Test::RecordProperty(fmt::format("{}_mismatch_{:.2f}_mean_scale", what, mismatch), fmt::format("{:.4f}", mean));
+    ::testing::Test::RecordProperty(fmt::format("{}_mismatch_{:.2f}_mean_scale", what, mismatch),
+                                    fmt::format("{:.4f}", mean));
     ::testing::Test::RecordProperty(fmt::format("{}_mismatch_{:.2f}_keff_inside", what, mismatch), mc.inside[0]);
     ::testing::Test::RecordProperty(fmt::format("{}_mismatch_{:.2f}_bias_inside", what, mismatch), mc.inside[11]);
   }
 }
 
-TEST(CascadeMonteCarlo, ButterflyUnderNoiseMismatch) { expect_honest_under_mismatch("butterfly_drive0708.toml", "butterfly"); }
+TEST(CascadeMonteCarlo, ButterflyUnderNoiseMismatch) {
+  expect_honest_under_mismatch("butterfly_drive0708.toml", "butterfly");
+}
 
 TEST(CascadeMonteCarlo, MachZehnderUnderNoiseMismatch) {
   expect_honest_under_mismatch("mach_zehnder_drive0708.toml", "mach-zehnder");
@@ -181,8 +187,10 @@ TEST(CascadeMonteCarlo, ImperfectReferenceIsModelled) {
       const CascadeResult r = run_cascade(*m, sc);
       ++runs;
       const auto tv = to_file_units(truth);
-      if (r.status != CascadeStatus::diverged && std::abs(r.value.back()[0] - tv[0]) <= 3 * r.sigma.back()[0]) ++keff_in;
-      if (r.status != CascadeStatus::diverged && std::abs(r.value.back()[11] - tv[11]) <= 3 * r.sigma.back()[11]) ++bias_in;
+      if (r.status != CascadeStatus::diverged && std::abs(r.value.back()[0] - tv[0]) <= 3 * r.sigma.back()[0])
+        ++keff_in;
+      if (r.status != CascadeStatus::diverged && std::abs(r.value.back()[11] - tv[11]) <= 3 * r.sigma.back()[11])
+        ++bias_in;
       sigma_sum += r.sigma.back()[11];
     }
     const std::string what = modelled ? "modelled" : "unmodelled";
@@ -255,7 +263,8 @@ TEST(Cascade, PaperLike1100nmIsFoundAndFlagged) {
   d2.nominal.k_eff_per_m = k_nominal_k_eff_per_m;
   d2.nominal_sigma.k_eff_per_m = 1e-5 * k_nominal_k_eff_per_m;
   const CascadeResult r2 = run_cascade(*m, d2);
-  EXPECT_NE(r2.status, CascadeStatus::converged) << "noise scale " << r2.noise_scale << " mean NIS " << r2.mean_nis << " gated " << r2.gated;
+  EXPECT_NE(r2.status, CascadeStatus::converged)
+      << "noise scale " << r2.noise_scale << " mean NIS " << r2.mean_nis << " gated " << r2.gated;
 }
 
 TEST(Cascade, CouplingModesAgreeOnKeff) {

@@ -26,7 +26,8 @@ TEST(Ekf, ScalarUpdateEqualsTextbookAndVectorPath) {
   EXPECT_TRUE(a.x().isApprox(x + K * y, 1e-12));
   EXPECT_TRUE(a.P().isApprox(P - K * H.transpose() * P, 1e-12));
   EXPECT_TRUE(a.P().isApprox(a.P().transpose(), 0));
-  const auto [nis, ok] = b.update<1>(Eigen::Matrix<double, 1, 1>(y), H.transpose(), Eigen::Matrix<double, 1, 1>(R), 1e9);
+  const auto [nis, ok] =
+      b.update<1>(Eigen::Matrix<double, 1, 1>(y), H.transpose(), Eigen::Matrix<double, 1, 1>(R), 1e9);
   ASSERT_TRUE(ok);
   EXPECT_NEAR(nis, u.nis, 1e-12);
   EXPECT_TRUE(b.x().isApprox(a.x(), 1e-12));

@@ -57,9 +57,9 @@ TEST(InsBadInput, CleanCutIsTheBaseline) {
 TEST(InsBadInput, RepeatedImuTimeTagsAreSkipped) {
   RAMANBENCH_REQUIRE_SHARED(shared);
   Cut c = first_seconds(shared, 50);
-  c.imu.insert(c.imu.begin() + 1000, c.imu[1000]);           // exact repeat
+  c.imu.insert(c.imu.begin() + 1000, c.imu[1000]);  // exact repeat
   ImuRecord back = c.imu[2001];
-  back.t_s -= 0.05;                                          // goes backwards
+  back.t_s -= 0.05;  // goes backwards
   c.imu.insert(c.imu.begin() + 2002, back);
   auto run = run_ins(c.imu, c.gnss, InsConfig{}, {});
   ASSERT_TRUE(run) << run.error().message;

@@ -43,8 +43,8 @@ Sim simulate(double dt) {
     // Specific force for forward acceleration plus the centripetal term of the turn.
     const Eigen::Vector3d a_b(accel, yaw_rate * v_b.x(), -pitch_rate * v_b.x());
     const Eigen::Vector3d g_n(0, 0, normal_gravity_m_s2(s.lat_rad, s.h_m));
-    const Eigen::Vector3d cor = (2 * earth_rate_ned(s.lat_rad) + transport_rate_ned(s.lat_rad, s.h_m, s.v_ned_m_s))
-                                    .cross(s.v_ned_m_s);
+    const Eigen::Vector3d cor =
+        (2 * earth_rate_ned(s.lat_rad) + transport_rate_ned(s.lat_rad, s.h_m, s.v_ned_m_s)).cross(s.v_ned_m_s);
     ImuIncrement inc;
     inc.t_s = k * dt;
     inc.dt_s = dt;
@@ -136,7 +136,8 @@ McResult monte_carlo(int runs, unsigned seed) {
           geodetic_offset(Geodetic{tru.lat_rad, tru.lon_rad, tru.h_m}, tru.q_bn * lever + 0.05 * randn3());
       EXPECT_TRUE(f.update_position(GnssPositionFix{ant, Eigen::Vector3d::Constant(0.05)}));
       const Eigen::Vector3d w_b = sim.perfect[k].dtheta_rad / dt;
-      const Eigen::Vector3d w_in = earth_rate_ned(tru.lat_rad) + transport_rate_ned(tru.lat_rad, tru.h_m, tru.v_ned_m_s);
+      const Eigen::Vector3d w_in =
+          earth_rate_ned(tru.lat_rad) + transport_rate_ned(tru.lat_rad, tru.h_m, tru.v_ned_m_s);
       const Eigen::Vector3d v_ant = tru.v_ned_m_s + tru.q_bn * w_b.cross(lever) - w_in.cross(tru.q_bn * lever);
       EXPECT_TRUE(f.update_velocity(GnssVelocityFix{v_ant + 0.03 * randn3(), Eigen::Vector3d::Constant(0.03)}));
     }

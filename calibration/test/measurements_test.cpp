@@ -11,7 +11,8 @@ MeasurementSet sample() {
   m.geometry = Geometry::mach_zehnder;
   m.T_s = 0.01;
   m.cycle_s = 0.5;
-  for (int i = 0; i < 3; ++i) m.shots.push_back({{243000.0 + 0.5 * i, 1.25 + i, 0.01 * i, 9.8, -0.3, 1e-7 * i}, 0.4 + 0.01 * i});
+  for (int i = 0; i < 3; ++i)
+    m.shots.push_back({{243000.0 + 0.5 * i, 1.25 + i, 0.01 * i, 9.8, -0.3, 1e-7 * i}, 0.4 + 0.01 * i});
   return m;
 }
 }  // namespace

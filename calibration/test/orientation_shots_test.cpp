@@ -42,7 +42,8 @@ TEST(ShotOrientation, ANoiseFreeShotGivesBackItsTrueRate) {
   ASSERT_TRUE(m);
   const SensorModel model(sc.sensor);
   double worst = 0;
-  for (const Shot& s : m->shots) worst = std::max(worst, std::abs(recover_rate(model, *sc.truth, s) - s.input.omega_ref_rad_s));
+  for (const Shot& s : m->shots)
+    worst = std::max(worst, std::abs(recover_rate(model, *sc.truth, s) - s.input.omega_ref_rad_s));
   EXPECT_LT(worst, 1e-10);  // rad/s; the AI's own noise is ~5e-7 per shot
   // With the nominal parameters the sensor misreads its rate: the bias, and the offset and
   // contrast errors seen as phase (here -2.5e-6 rad/s, against 5.6e-7 of shot noise).

@@ -20,8 +20,9 @@ TEST(Report, PlausibilityRule) {
   EXPECT_TRUE(off.reason.empty());
   const auto paper = judge_wavelength(1100.0, 11423973.0 / k_nominal_k_eff_per_m - 1, 1e-6, f);
   EXPECT_FALSE(paper.plausible);
-  EXPECT_NE(paper.reason.find("-29"), std::string::npos) << paper.reason;          // 29 % below D2
-  EXPECT_NE(paper.reason.find("111.7 THz red"), std::string::npos) << paper.reason;  // C5, docs/calibration.md, "The paper's claims"
+  EXPECT_NE(paper.reason.find("-29"), std::string::npos) << paper.reason;  // 29 % below D2
+  EXPECT_NE(paper.reason.find("111.7 THz red"), std::string::npos)
+      << paper.reason;  // C5, docs/calibration.md, "The paper's claims"
   EXPECT_FALSE(judge_wavelength(780.5, 2e-4, 1e-6, f).plausible);
 }
 
@@ -63,7 +64,8 @@ TEST(Report, JsonHasTheIssueFields) {
   }
   EXPECT_TRUE(j["lambda_plausible"].is_boolean());
   EXPECT_TRUE(j["converged"].is_boolean());
-  EXPECT_NEAR(j["lambda_opt_nm"]["value"].get<double>(), 4 * k_pi / j["k_eff_per_m"]["value"].get<double>() * 1e9, 1e-9);
+  EXPECT_NEAR(j["lambda_opt_nm"]["value"].get<double>(), 4 * k_pi / j["k_eff_per_m"]["value"].get<double>() * 1e9,
+              1e-9);
   for (auto name : k_parameter_names) {
     const auto& p = j["parameters"][std::string(name)];
     EXPECT_TRUE(p.contains("value") && p.contains("sigma") && p.contains("converged_at_s")) << name;

@@ -66,13 +66,15 @@ TEST(ResultFile, WhatIsWrittenIsReadBack) {
 
 TEST(ResultFile, MissingKeysAreNamedByTheirFirstAbsentPart) {
   test::TempDir dir;
-  auto r = read_result(write_text(dir, "a.json", R"({"geometry": "butterfly", "parameters": {"bias_rad_s": {"value": 1}}})"));
+  auto r = read_result(
+      write_text(dir, "a.json", R"({"geometry": "butterfly", "parameters": {"bias_rad_s": {"value": 1}}})"));
   ASSERT_TRUE(r) << r.error().what();
   EXPECT_FALSE(r->eps_k);
   EXPECT_FALSE(r->converged);
   EXPECT_TRUE(r->lambda_plausible);
   EXPECT_NE(r->missing_key("eps_k").message.find("a.json: missing key 'eps_k'"), std::string::npos);
-  EXPECT_NE(r->parameter_value("k_eff_per_m").error().message.find("missing key 'parameters.k_eff_per_m'"), std::string::npos);
+  EXPECT_NE(r->parameter_value("k_eff_per_m").error().message.find("missing key 'parameters.k_eff_per_m'"),
+            std::string::npos);
   EXPECT_NE(r->parameter_prior("bias_rad_s").error().message.find("missing key 'parameters.bias_rad_s.prior'"),
             std::string::npos);
   EXPECT_EQ(*r->parameter_value("bias_rad_s"), 1.0);

@@ -74,8 +74,8 @@ TEST(SensorModel, SagnacScaleFactors) {
   EXPECT_NEAR(in_bf.f_launch_mps2, 9.81, 1e-12);
   const ModelParams<double> p = ideal();
   // Gravity gradient off, so the rate enters only through the Sagnac term (plus Omega^2 v T^3).
-  EXPECT_NEAR(SensorModel(mz).phase_rad(p, in_mz),
-              2 * k * 0.3 * T * T * omega + k * omega * omega * 0.3 * T * T * T, 1e-9);
+  EXPECT_NEAR(SensorModel(mz).phase_rad(p, in_mz), 2 * k * 0.3 * T * T * omega + k * omega * omega * 0.3 * T * T * T,
+              1e-9);
   EXPECT_NEAR(SensorModel(bf).phase_rad(p, in_bf),
               0.5 * k * 9.81 * T * T * T * omega - 0.25 * k * omega * omega * 0.3 * T * T * T, 1e-9);
   // docs/calibration.md, "Scale factors and rate noise": 2.42e4 and 9.87e3 rad per rad/s at T = 50 ms, v = 0.3 m/s.
@@ -122,7 +122,8 @@ TEST(Filters, JacobiansMatchCentralDifferences) {
       Vec2 a = x2, b = x2;
       a[i] += h;
       b[i] -= h;
-      const double fd = (m.probability(assemble_params(x1, a), in) - m.probability(assemble_params(x1, b), in)) / (2 * h);
+      const double fd =
+          (m.probability(assemble_params(x1, a), in) - m.probability(assemble_params(x1, b), in)) / (2 * h);
       EXPECT_NEAR(e2.H[i], fd, 1e-6 * std::max(1.0, std::abs(fd))) << to_string(g) << " EKF2 state " << i;
     }
     for (int i = 0; i < 3; ++i) {
@@ -130,7 +131,8 @@ TEST(Filters, JacobiansMatchCentralDifferences) {
       Vec1 a = x1, b = x1;
       a[i] += h;
       b[i] -= h;
-      const double fd = (m.probability(assemble_params(a, x2), in) - m.probability(assemble_params(b, x2), in)) / (2 * h);
+      const double fd =
+          (m.probability(assemble_params(a, x2), in) - m.probability(assemble_params(b, x2), in)) / (2 * h);
       EXPECT_NEAR(e1.H[i], fd, 1e-6 * std::max(1e-3, std::abs(fd))) << to_string(g) << " EKF1 state " << i;
     }
   }

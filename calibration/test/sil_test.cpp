@@ -144,5 +144,6 @@ TEST(Sil, GyroErrorsHaveTheStatedSize) {
   const double end = walked.omega_rad_s.back()[1] - traj.omega_rad_s.back()[1];
   EXPECT_LT(std::abs(end), 5 * 1e-6 * std::sqrt(400.0));
   EXPECT_GT(std::abs(end), 0.0);
-  EXPECT_EQ(with_gyro_errors(traj, 1e-4, 1e-6, 3).omega_rad_s[100], with_gyro_errors(traj, 1e-4, 1e-6, 3).omega_rad_s[100]);
+  EXPECT_EQ(with_gyro_errors(traj, 1e-4, 1e-6, 3).omega_rad_s[100],
+            with_gyro_errors(traj, 1e-4, 1e-6, 3).omega_rad_s[100]);
 }

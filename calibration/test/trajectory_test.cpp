@@ -33,9 +33,10 @@ TEST(TrajectoryCsv, ParsesAndRoundTrips) {
 }
 
 TEST(TrajectoryCsv, ColumnsInAnyOrderWithAttitude) {
-  auto t = parse_trajectory_csv("f_z,t,omega_x,omega_y,omega_z,f_x,f_y,roll,pitch,yaw\n-9.8,0,1,2,3,4,5,0.1,0.2,0.3\n"
-                                "-9.8,1,1,2,3,4,5,0.1,0.2,0.3\n",
-                                "T.csv");
+  auto t = parse_trajectory_csv(
+      "f_z,t,omega_x,omega_y,omega_z,f_x,f_y,roll,pitch,yaw\n-9.8,0,1,2,3,4,5,0.1,0.2,0.3\n"
+      "-9.8,1,1,2,3,4,5,0.1,0.2,0.3\n",
+      "T.csv");
   ASSERT_TRUE(t) << t.error().message;
   EXPECT_DOUBLE_EQ(t->omega_rad_s[0].x(), 1.0);
   ASSERT_EQ(t->rpy_rad.size(), 2u);
@@ -47,15 +48,20 @@ TEST(TrajectoryCsv, BadInputNamesFileLineAndColumn) {
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message.find("T.csv:1: missing column 'omega_z'"), std::string::npos)
       << missing.error().message;
-  auto nan = parse_trajectory_csv("t,omega_x,omega_y,omega_z,f_x,f_y,f_z\n0,1,2,3,4,5,6\n0.01,1,nan,3,4,5,6\n", "T.csv");
+  auto nan =
+      parse_trajectory_csv("t,omega_x,omega_y,omega_z,f_x,f_y,f_z\n0,1,2,3,4,5,6\n0.01,1,nan,3,4,5,6\n", "T.csv");
   ASSERT_FALSE(nan);
   EXPECT_NE(nan.error().message.find("T.csv:3: column 'omega_y'"), std::string::npos) << nan.error().message;
-  auto back = parse_trajectory_csv("t,omega_x,omega_y,omega_z,f_x,f_y,f_z\n0,1,2,3,4,5,6\n0.01,1,2,3,4,5,6\n"
-                                   "0.005,1,2,3,4,5,6\n", "T.csv");
+  auto back = parse_trajectory_csv(
+      "t,omega_x,omega_y,omega_z,f_x,f_y,f_z\n0,1,2,3,4,5,6\n0.01,1,2,3,4,5,6\n"
+      "0.005,1,2,3,4,5,6\n",
+      "T.csv");
   ASSERT_FALSE(back);
   EXPECT_NE(back.error().message.find("T.csv:4: time not increasing"), std::string::npos) << back.error().message;
-  auto gap = parse_trajectory_csv("t,omega_x,omega_y,omega_z,f_x,f_y,f_z\n0,1,2,3,4,5,6\n0.01,1,2,3,4,5,6\n"
-                                  "0.02,1,2,3,4,5,6\n0.5,1,2,3,4,5,6\n0.51,1,2,3,4,5,6\n", "T.csv");
+  auto gap = parse_trajectory_csv(
+      "t,omega_x,omega_y,omega_z,f_x,f_y,f_z\n0,1,2,3,4,5,6\n0.01,1,2,3,4,5,6\n"
+      "0.02,1,2,3,4,5,6\n0.5,1,2,3,4,5,6\n0.51,1,2,3,4,5,6\n",
+      "T.csv");
   ASSERT_FALSE(gap);
   EXPECT_NE(gap.error().message.find("T.csv:5: gap"), std::string::npos) << gap.error().message;
   auto fields = parse_trajectory_csv("t,omega_x,omega_y,omega_z,f_x,f_y,f_z\n0,1,2,3,4,5\n", "T.csv");
@@ -70,7 +76,7 @@ TEST(Mounting, GrovesMatrixAndDrive0708MountPart) {
   // README: x_b = -x_imu, y_b = y_imu, z_b = -z_imu.
   EXPECT_TRUE(mount.isApprox(Eigen::Vector3d(-1, 1, -1).asDiagonal().toDenseMatrix(), 1e-12));
   const Eigen::Matrix3d c = euler_to_ctm(0.1, -0.2, 0.3);
-  EXPECT_NEAR(c(0, 2), -std::sin(-0.2), 1e-15);                  // row 1 = [c_th c_psi, c_th s_psi, -s_th]
+  EXPECT_NEAR(c(0, 2), -std::sin(-0.2), 1e-15);  // row 1 = [c_th c_psi, c_th s_psi, -s_th]
   EXPECT_TRUE((c * c.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-12));
 }
 

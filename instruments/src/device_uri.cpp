@@ -42,11 +42,14 @@ std::optional<std::string> DeviceUri::param(std::string_view key) const {
 Result<long long> DeviceUri::int_param(std::string_view key, long long fallback, long long min, long long max) const {
   const auto v = param(key);
   if (!v) return fallback;
-  const bool digits = !v->empty() && std::all_of(v->begin(), v->end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+  const bool digits = !v->empty() && std::all_of(v->begin(), v->end(),
+                                                 [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
   long long n = 0;
   if (digits && v->size() <= 12) n = std::stoll(*v);
   if (!digits || v->size() > 12 || n < min || n > max)
-    return fail(Errc::invalid_argument, fmt::format("device URI '{}': parameter '{}' must be an integer {} ... {}, not '{}'", text, key, min, max, *v));
+    return fail(
+        Errc::invalid_argument,
+        fmt::format("device URI '{}': parameter '{}' must be an integer {} ... {}, not '{}'", text, key, min, max, *v));
   return n;
 }
 
@@ -55,7 +58,8 @@ Result<void> DeviceUri::allow_only_params(std::initializer_list<std::string_view
     if (std::find(known.begin(), known.end(), k) == known.end()) {
       std::string list;
       for (auto n : known) list += (list.empty() ? "" : ", ") + std::string(n);
-      return fail(Errc::invalid_argument, fmt::format("device URI '{}': unknown parameter '{}' (known: {})", text, k, list));
+      return fail(Errc::invalid_argument,
+                  fmt::format("device URI '{}': unknown parameter '{}' (known: {})", text, k, list));
     }
   return {};
 }
@@ -65,12 +69,14 @@ Result<DeviceUri> parse_device_uri(std::string_view text) {
   u.text = std::string(text);
   const auto colon = text.find(':');
   if (colon == std::string_view::npos || colon == 0)
-    return fail(Errc::invalid_argument, fmt::format("device URI '{}': expected SCHEME:... (sim:laser, modbus-tcp://HOST:PORT, ...)", text));
+    return fail(Errc::invalid_argument,
+                fmt::format("device URI '{}': expected SCHEME:... (sim:laser, modbus-tcp://HOST:PORT, ...)", text));
   u.scheme = std::string(text.substr(0, colon));
   for (char c : u.scheme)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.'))
       return fail(Errc::invalid_argument, fmt::format("device URI '{}': bad scheme '{}'", text, u.scheme));
-  std::transform(u.scheme.begin(), u.scheme.end(), u.scheme.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(u.scheme.begin(), u.scheme.end(), u.scheme.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   std::string_view rest = text.substr(colon + 1);
   std::string_view query;
   if (const auto q = rest.find('?'); q != std::string_view::npos) {
@@ -89,8 +95,9 @@ Result<DeviceUri> parse_device_uri(std::string_view text) {
     const auto bracket = u.authority.rfind(']');
     if (pc != std::string::npos && (bracket == std::string::npos || pc > bracket)) {
       const std::string port = u.authority.substr(pc + 1);
-      const bool digits = !port.empty() && port.size() <= 5 &&
-                          std::all_of(port.begin(), port.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+      const bool digits = !port.empty() && port.size() <= 5 && std::all_of(port.begin(), port.end(), [](char c) {
+        return std::isdigit(static_cast<unsigned char>(c));
+      });
       u.host = u.authority.substr(0, pc);
       if (digits && std::stoul(port) <= 65535) {
         u.port = static_cast<unsigned>(std::stoul(port));
@@ -116,7 +123,8 @@ Result<DeviceUri> parse_device_uri(std::string_view text) {
     if (!key) return tl::unexpected(key.error());
     if (!value) return tl::unexpected(value.error());
     if (key->empty()) return fail(Errc::invalid_argument, fmt::format("device URI '{}': empty parameter name", text));
-    if (u.params.count(*key)) return fail(Errc::invalid_argument, fmt::format("device URI '{}': parameter '{}' given twice", text, *key));
+    if (u.params.count(*key))
+      return fail(Errc::invalid_argument, fmt::format("device URI '{}': parameter '{}' given twice", text, *key));
     u.params.emplace(std::move(*key), std::move(*value));
   }
   return u;

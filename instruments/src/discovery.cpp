@@ -64,8 +64,8 @@ std::vector<DiscoveredDevice> discover_usb_spectrometers() {
                std::string(known->name);
     dev.detail = "bus " + std::to_string(d.bus) + " address " + std::to_string(d.address);
     if (!d.access_problem.empty())
-      dev.detail += "; cannot open (" + d.access_problem +
-                    "): install assets/udev/60-ramanbench.rules (see README) and replug";
+      dev.detail +=
+          "; cannot open (" + d.access_problem + "): install assets/udev/60-ramanbench.rules (see README) and replug";
     out.push_back(std::move(dev));
   }
   return out;

@@ -15,14 +15,18 @@ Result<std::unique_ptr<ModbusLaser>> open_laser(std::string_view text, const Las
   const bool tcp = uri->scheme == "modbus-tcp";
   const bool rtu = uri->scheme == "modbus-rtu";
   if (!sim && !tcp && !rtu)
-    return fail(Errc::invalid_argument, fmt::format("device URI '{}': not a laser (sim:laser, modbus-tcp://..., modbus-rtu://...)", text));
-  if (sim && uri->path != "laser") return fail(Errc::not_found, fmt::format("device URI '{}': no simulated laser '{}' (sim:laser)", text, uri->path));
-  if (auto ok = uri->allow_only_params({"unit", "profile", "watchdog_ms", "warmup_ms", "baud", "parity", "timeout_ms"}); !ok)
+    return fail(Errc::invalid_argument,
+                fmt::format("device URI '{}': not a laser (sim:laser, modbus-tcp://..., modbus-rtu://...)", text));
+  if (sim && uri->path != "laser")
+    return fail(Errc::not_found, fmt::format("device URI '{}': no simulated laser '{}' (sim:laser)", text, uri->path));
+  if (auto ok = uri->allow_only_params({"unit", "profile", "watchdog_ms", "warmup_ms", "baud", "parity", "timeout_ms"});
+      !ok)
     return tl::unexpected(ok.error());
   auto profile = find_profile(uri->param("profile").value_or("ramanbench-laser"), options.profile_dir);
   if (!profile) return tl::unexpected(profile.error());
   if ((tcp && profile->transport == "rtu") || (rtu && profile->transport == "tcp"))
-    return fail(Errc::invalid_argument, fmt::format("device URI '{}': profile '{}' is for {}", text, profile->id, profile->transport));
+    return fail(Errc::invalid_argument,
+                fmt::format("device URI '{}': profile '{}' is for {}", text, profile->id, profile->transport));
   auto unit = uri->int_param("unit", profile->unit_id, 0, 247);
   auto watchdog = uri->int_param("watchdog_ms", 0, 200, 10000);
   auto warmup = uri->int_param("warmup_ms", -1, 0, 60000);
@@ -30,7 +34,8 @@ Result<std::unique_ptr<ModbusLaser>> open_laser(std::string_view text, const Las
   auto timeout = uri->int_param("timeout_ms", 0, 10, 10000);
   for (const auto* r : {&unit, &watchdog, &warmup, &baud, &timeout})
     if (!*r) return tl::unexpected(r->error());
-  if (uri->param("watchdog_ms") && *watchdog == 0) return fail(Errc::invalid_argument, "watchdog_ms: 0 is never written");
+  if (uri->param("watchdog_ms") && *watchdog == 0)
+    return fail(Errc::invalid_argument, "watchdog_ms: 0 is never written");
 
   ModbusLaserOptions mo;
   mo.name = std::string(text);
@@ -58,7 +63,8 @@ Result<std::unique_ptr<ModbusLaser>> open_laser(std::string_view text, const Las
     o.parity = parity[0];
     o.unit_id = static_cast<int>(*unit);
     if (*timeout > 0) o.response_timeout = std::chrono::milliseconds(*timeout);
-    if (o.path.empty()) return fail(Errc::invalid_argument, fmt::format("device URI '{}': no serial device path", text));
+    if (o.path.empty())
+      return fail(Errc::invalid_argument, fmt::format("device URI '{}': no serial device path", text));
     mo.rtu_flush_wait = std::max(std::chrono::milliseconds(20), rtu_max_frame_time(o.baud));
     client = make_modbus_rtu_client(o);
   }

@@ -24,7 +24,8 @@ class FakeModbusClient final : public ModbusClient {
     std::lock_guard lock(link_->mutex);
     link_->connects++;
     link_->log.emplace_back("connect");
-    if (link_->faults.link_down) return tl::unexpected(ModbusError{ModbusFailure::link_lost, 111, "Connection refused"});
+    if (link_->faults.link_down)
+      return tl::unexpected(ModbusError{ModbusFailure::link_lost, 111, "Connection refused"});
     connected_ = true;
     return {};
   }
@@ -41,14 +42,14 @@ class FakeModbusClient final : public ModbusClient {
     });
   }
   ModbusResult<std::vector<std::uint16_t>> read_holding(int addr, int count) override {
-    return transact<std::vector<std::uint16_t>>(fmt::format("r HR {}", addr), false, [&](std::vector<std::uint16_t>& out) {
-      return link_->device.read_holding(addr, count, out);
-    });
+    return transact<std::vector<std::uint16_t>>(
+        fmt::format("r HR {}", addr), false,
+        [&](std::vector<std::uint16_t>& out) { return link_->device.read_holding(addr, count, out); });
   }
   ModbusResult<std::vector<std::uint16_t>> read_input(int addr, int count) override {
-    return transact<std::vector<std::uint16_t>>(fmt::format("r IR {}", addr), false, [&](std::vector<std::uint16_t>& out) {
-      return link_->device.read_input(addr, count, out);
-    });
+    return transact<std::vector<std::uint16_t>>(
+        fmt::format("r IR {}", addr), false,
+        [&](std::vector<std::uint16_t>& out) { return link_->device.read_input(addr, count, out); });
   }
   ModbusResult<void> write_coil(int addr, bool value) override {
     auto r = transact<int>(fmt::format("w coil {}={}", addr, value ? 1 : 0), true, [&](int&) -> std::uint8_t {
@@ -69,9 +70,9 @@ class FakeModbusClient final : public ModbusClient {
     return {};
   }
   ModbusResult<void> write_registers(int addr, std::span<const std::uint16_t> values) override {
-    auto r = transact<int>(fmt::format("w HR {}..{}", addr, addr + static_cast<int>(values.size()) - 1), true, [&](int&) {
-      return link_->device.write_registers(addr, values, false, link_->clock.now());
-    });
+    auto r =
+        transact<int>(fmt::format("w HR {}..{}", addr, addr + static_cast<int>(values.size()) - 1), true,
+                      [&](int&) { return link_->device.write_registers(addr, values, false, link_->clock.now()); });
     if (!r) return tl::unexpected(r.error());
     return {};
   }
@@ -83,7 +84,8 @@ class FakeModbusClient final : public ModbusClient {
     auto& f = link_->faults;
     link_->transactions++;
     link_->log.push_back(std::move(what));
-    if (f.link_down || !connected_) return tl::unexpected(ModbusError{ModbusFailure::link_lost, 104, "Connection reset by peer"});
+    if (f.link_down || !connected_)
+      return tl::unexpected(ModbusError{ModbusFailure::link_lost, 104, "Connection reset by peer"});
     link_->device.step(link_->clock.now());
     if (f.timeouts > 0) {
       f.timeouts--;

@@ -91,9 +91,7 @@ void LaserSimDevice::update_state(Clock::TimePoint now) {
   const double set_mw = hr_[0] / 10.0;
   switch (state_) {
     case LaserState::off:
-    case LaserState::unknown:
-      state_ = preconditions_ok() ? LaserState::armed : LaserState::off;
-      break;
+    case LaserState::unknown: state_ = preconditions_ok() ? LaserState::armed : LaserState::off; break;
     case LaserState::armed:
       if (!preconditions_ok()) state_ = LaserState::off;
       break;
@@ -110,8 +108,7 @@ void LaserSimDevice::update_state(Clock::TimePoint now) {
       if (off && now - deviation_since_ > std::chrono::seconds(1)) enter_fault(laser_fault::power_deviation);
       break;
     }
-    case LaserState::fault:
-      break;
+    case LaserState::fault: break;
   }
 }
 
@@ -126,7 +123,8 @@ std::array<std::uint16_t, LaserSimDevice::k_input> LaserSimDevice::input_registe
   ir[5] = tenths(tec_temp_c_);
   const bool current_on = state_ == LaserState::warmup || state_ == LaserState::emitting;
   const bool tec_stable = tec_in_window_ && last_step_ - tec_in_window_since_ >= std::chrono::seconds(2);
-  ir[6] = static_cast<std::uint16_t>((interlock_closed_ ? 1 : 0) | (shutter_requested_ && state_ != LaserState::fault ? 2 : 0) |
+  ir[6] = static_cast<std::uint16_t>((interlock_closed_ ? 1 : 0) |
+                                     (shutter_requested_ && state_ != LaserState::fault ? 2 : 0) |
                                      (current_on ? 4 : 0) | (tec_stable ? 8 : 0));
   ir[7] = faults_;
   ir[8] = config_.fw_version;
@@ -181,9 +179,7 @@ std::uint8_t LaserSimDevice::write_coil(int addr, bool value, Clock::TimePoint n
       warmup_started_ = now;
       last_beat_ = now;
       return ex::none;
-    case 1:
-      shutter_requested_ = value;
-      return ex::none;
+    case 1: shutter_requested_ = value; return ex::none;
     case 2:
       if (value) {
         std::uint16_t persisting = 0;
@@ -194,12 +190,12 @@ std::uint8_t LaserSimDevice::write_coil(int addr, bool value, Clock::TimePoint n
         update_state(now);
       }
       return ex::none;
-    default:
-      return ex::illegal_address;
+    default: return ex::illegal_address;
   }
 }
 
-std::uint8_t LaserSimDevice::write_registers(int addr, std::span<const std::uint16_t> values, bool fc06, Clock::TimePoint now) {
+std::uint8_t LaserSimDevice::write_registers(int addr, std::span<const std::uint16_t> values, bool fc06,
+                                             Clock::TimePoint now) {
   step(now);
   const int count = static_cast<int>(values.size());
   if (addr < 0 || count < 1 || addr + count > k_holding) return ex::illegal_address;

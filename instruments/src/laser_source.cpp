@@ -16,9 +16,14 @@ std::string_view to_string(LaserState s) {
 }
 
 std::string describe_faults(std::uint16_t bits) {
-  static const char* const names[16] = {"interlock", "watchdog", "diode_overtemp", "tec", "overcurrent", "power_deviation",
-                                        "supply", "wavelength_unlocked", "bit8", "bit9", "bit10", "bit11", "bit12", "bit13",
-                                        "bit14", "internal"};
+  static const char* const names[16] = {"interlock",      "watchdog",
+                                        "diode_overtemp", "tec",
+                                        "overcurrent",    "power_deviation",
+                                        "supply",         "wavelength_unlocked",
+                                        "bit8",           "bit9",
+                                        "bit10",          "bit11",
+                                        "bit12",          "bit13",
+                                        "bit14",          "internal"};
   std::string out;
   for (int i = 0; i < 16; ++i)
     if (bits & (1u << i)) out += (out.empty() ? "" : ",") + std::string(names[i]);

@@ -19,16 +19,26 @@ ModbusError classify(int e) {
   err.detail = modbus_strerror(e);
   switch (e) {
     case ETIMEDOUT: err.failure = ModbusFailure::timeout; break;
-    case EMBBADDATA: case EMBBADCRC: case EMBMDATA: case EMBBADEXC: case EMBUNKEXC: case EMBBADSLAVE:
-      err.failure = ModbusFailure::bad_data; break;
-    case ECONNRESET: case EPIPE: case ECONNREFUSED: case EIO: case EBADF: case ENOTCONN: case ENOENT: case EACCES:
-    case EHOSTUNREACH: case ENETUNREACH:
-      err.failure = ModbusFailure::link_lost; break;
+    case EMBBADDATA:
+    case EMBBADCRC:
+    case EMBMDATA:
+    case EMBBADEXC:
+    case EMBUNKEXC:
+    case EMBBADSLAVE: err.failure = ModbusFailure::bad_data; break;
+    case ECONNRESET:
+    case EPIPE:
+    case ECONNREFUSED:
+    case EIO:
+    case EBADF:
+    case ENOTCONN:
+    case ENOENT:
+    case EACCES:
+    case EHOSTUNREACH:
+    case ENETUNREACH: err.failure = ModbusFailure::link_lost; break;
     case EMBXILFUN: err.failure = ModbusFailure::illegal_function; break;
     case EMBXILADD: err.failure = ModbusFailure::illegal_address; break;
     case EMBXILVAL: err.failure = ModbusFailure::illegal_value; break;
-    default:
-      err.failure = (e > MODBUS_ENOBASE && e <= EMBXGTAR) ? ModbusFailure::device_failure : ModbusFailure::other;
+    default: err.failure = (e > MODBUS_ENOBASE && e <= EMBXGTAR) ? ModbusFailure::device_failure : ModbusFailure::other;
   }
   return err;
 }
@@ -43,7 +53,12 @@ class LibmodbusClient final : public ModbusClient {
   // (libmodbus's own connect takes IPv4 literals only, or hides a resolver failure as
   // ECONNREFUSED), then handed to libmodbus.
   LibmodbusClient(modbus_t* ctx, std::string host, unsigned port, int unit_id, std::chrono::milliseconds timeout)
-      : ctx_(ctx), transport_(ModbusTransport::tcp), unit_id_(unit_id), timeout_(timeout), host_(std::move(host)), port_(port) {}
+      : ctx_(ctx),
+        transport_(ModbusTransport::tcp),
+        unit_id_(unit_id),
+        timeout_(timeout),
+        host_(std::move(host)),
+        port_(port) {}
   ~LibmodbusClient() override {
     if (ctx_) {
       close();

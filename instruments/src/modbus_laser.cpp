@@ -18,7 +18,8 @@ bool is_status_signal(const SignalMap& s) {
 
 }  // namespace
 
-ModbusLaser::ModbusLaser(std::unique_ptr<ModbusClient> client, DeviceProfile profile, Clock& clock, ModbusLaserOptions options)
+ModbusLaser::ModbusLaser(std::unique_ptr<ModbusClient> client, DeviceProfile profile, Clock& clock,
+                         ModbusLaserOptions options)
     : client_(std::move(client)), profile_(std::move(profile)), clock_(clock), options_(std::move(options)) {
   if (options_.reconnect_backoff.empty()) options_.reconnect_backoff.emplace_back(500);
 }
@@ -40,7 +41,8 @@ Result<void> ModbusLaser::connect() {
 Result<void> ModbusLaser::connect_once() {
   if (connected_) return {};
   if (auto c = client_->connect(); !c)
-    return fail(Errc::device, fmt::format("{}: cannot connect: {} ({})", options_.name, to_string(c.error().failure), c.error().detail));
+    return fail(Errc::device, fmt::format("{}: cannot connect: {} ({})", options_.name, to_string(c.error().failure),
+                                          c.error().detail));
   connected_ = true;
   link_lost_ = false;
   need_reopen_ = false;
@@ -120,16 +122,18 @@ Result<void> ModbusLaser::read_identity() {
 Result<void> ModbusLaser::set_power_mw(double power_mw) {
   const SignalMap* s = profile_.find("power_setpoint");
   if (s->unit != "mW")
-    return fail(Errc::unsupported, fmt::format("{}: {} takes {} (scale {}), not mW: set-power in mW is not possible on {}", options_.name,
-                                               s->where(), s->unit, s->scale, profile_.name));
+    return fail(Errc::unsupported,
+                fmt::format("{}: {} takes {} (scale {}), not mW: set-power in mW is not possible on {}", options_.name,
+                            s->where(), s->unit, s->scale, profile_.name));
   if (!std::isfinite(power_mw) || power_mw < 0.0 || (identity_.max_power_mw > 0.0 && power_mw > identity_.max_power_mw))
-    return fail(Errc::invalid_argument, fmt::format("{}: power {} mW is outside the device's range 0 ... {} mW", options_.name, power_mw,
-                                                    identity_.max_power_mw));
+    return fail(Errc::invalid_argument, fmt::format("{}: power {} mW is outside the device's range 0 ... {} mW",
+                                                    options_.name, power_mw, identity_.max_power_mw));
   if (auto w = write_signal(*s, power_mw); !w) return w;
   auto back = read_signal(*s);
   if (!back) return tl::unexpected(back.error());
   if (std::fabs(*back - power_mw) > s->scale * 0.5)
-    return fail(Errc::device, fmt::format("{}: {} reads back {} mW after writing {} mW", options_.name, s->where(), *back, power_mw));
+    return fail(Errc::device,
+                fmt::format("{}: {} reads back {} mW after writing {} mW", options_.name, s->where(), *back, power_mw));
   power_set_ = true;
   power_setpoint_mw_ = *back;
   return {};
@@ -140,14 +144,16 @@ Result<void> ModbusLaser::set_wavelength_nm(double wavelength_nm) {
   const bool in_range = std::isfinite(wavelength_nm) && wavelength_nm >= identity_.tune_min_nm - 1e-9 &&
                         wavelength_nm <= identity_.tune_max_nm + 1e-9;
   if (!in_range)
-    return fail(Errc::invalid_argument, fmt::format("{}: wavelength {} nm is outside the device's range {} ... {} nm", options_.name,
-                                                    wavelength_nm, identity_.tune_min_nm, identity_.tune_max_nm));
+    return fail(Errc::invalid_argument,
+                fmt::format("{}: wavelength {} nm is outside the device's range {} ... {} nm", options_.name,
+                            wavelength_nm, identity_.tune_min_nm, identity_.tune_max_nm));
   if (!s) return {};  // fixed-wavelength laser asked for its own wavelength
   if (auto w = write_signal(*s, wavelength_nm); !w) return w;
   auto back = read_signal(*s);
   if (!back) return tl::unexpected(back.error());
   if (std::fabs(*back - wavelength_nm) > s->scale * 0.5)
-    return fail(Errc::device, fmt::format("{}: {} reads back {} nm after writing {} nm", options_.name, s->where(), *back, wavelength_nm));
+    return fail(Errc::device, fmt::format("{}: {} reads back {} nm after writing {} nm", options_.name, s->where(),
+                                          *back, wavelength_nm));
   return {};
 }
 
@@ -175,8 +181,9 @@ Result<void> ModbusLaser::write_emission(bool on) {
     }
     auto back = read_signal(*s);
     if (back && (*back != 0.0) == on) return {};
-    last = back ? Error{Errc::device, fmt::format("{}: {} reads back {} after writing {} (attempt {} of {})", options_.name, s->where(),
-                                                  *back, on ? 1 : 0, attempt + 1, options_.emission_attempts)}
+    last = back ? Error{Errc::device,
+                        fmt::format("{}: {} reads back {} after writing {} (attempt {} of {})", options_.name,
+                                    s->where(), *back, on ? 1 : 0, attempt + 1, options_.emission_attempts)}
                 : back.error();
     if (link_lost_) break;
   }
@@ -186,7 +193,9 @@ Result<void> ModbusLaser::write_emission(bool on) {
 Result<void> ModbusLaser::enable_emission() {
   auto st = status();
   if (!st) return tl::unexpected(st.error());
-  auto refuse = [&](const std::string& why) { return fail(Errc::safety, fmt::format("{}: emission refused: {}", options_.name, why)); };
+  auto refuse = [&](const std::string& why) {
+    return fail(Errc::safety, fmt::format("{}: emission refused: {}", options_.name, why));
+  };
   if (st->fault_bits != 0) return refuse(fmt::format("fault latched ({})", describe_faults(st->fault_bits)));
   if (st->interlock_closed && !*st->interlock_closed) return refuse("interlock open");
   if (st->state != LaserState::armed) return refuse(fmt::format("laser is {}, not ARMED", to_string(st->state)));
@@ -294,7 +303,8 @@ LaserStatus ModbusLaser::decode_status(const std::vector<std::pair<const SignalM
     }
   }
   if (!st.actual_wavelength_nm && profile_.wavelength_nm) st.actual_wavelength_nm = profile_.wavelength_nm;
-  if (profile_.armed_when_off && st.state == LaserState::off && st.fault_bits == 0 && st.interlock_closed.value_or(true))
+  if (profile_.armed_when_off && st.state == LaserState::off && st.fault_bits == 0 &&
+      st.interlock_closed.value_or(true))
     st.state = LaserState::armed;
   return st;
 }

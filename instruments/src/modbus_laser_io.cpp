@@ -75,7 +75,8 @@ Result<void> ModbusLaser::after_reconnect() {
     result = tl::unexpected(st.error());
   } else {
     const auto it = state->states.find(static_cast<int>(std::lround(*st)));
-    const bool on = it != state->states.end() && (it->second == LaserState::warmup || it->second == LaserState::emitting);
+    const bool on =
+        it != state->states.end() && (it->second == LaserState::warmup || it->second == LaserState::emitting);
     if (on && !owned_ && !enabling_ && !options_.observe_only) result = write_emission(false);
   }
   if (!result && link_lost_) {
@@ -94,7 +95,8 @@ Result<void> ModbusLaser::ensure_link() {
     const auto now = clock_.now();
     if (now < next_attempt_) {
       const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(next_attempt_ - now).count();
-      return fail(Errc::device, fmt::format("{}: link lost, laser state unknown; next reconnect attempt in {} ms", options_.name, ms));
+      return fail(Errc::device, fmt::format("{}: link lost, laser state unknown; next reconnect attempt in {} ms",
+                                            options_.name, ms));
     }
     return reopen(true);
   }
@@ -119,7 +121,8 @@ Result<T> ModbusLaser::transact(const std::string& where, const std::function<Mo
   return tl::unexpected(make_error(r.error(), where));
 }
 
-Result<std::vector<std::uint16_t>> ModbusLaser::read_words(RegisterKind kind, int addr, int count, const std::string& where) {
+Result<std::vector<std::uint16_t>> ModbusLaser::read_words(RegisterKind kind, int addr, int count,
+                                                           const std::string& where) {
   if (kind == RegisterKind::coil || kind == RegisterKind::discrete_input) {
     auto bits = transact<std::vector<bool>>(where, [&] { return client_->read_coils(addr, count); });
     if (!bits) return tl::unexpected(bits.error());
@@ -140,9 +143,11 @@ Result<double> ModbusLaser::read_signal(const SignalMap& s) {
 
 // A write whose reply timed out has unknown effect: re-read before deciding (docs/protocols.md, "Modbus failure policy").
 Result<void> ModbusLaser::write_signal(const SignalMap& s, double value) {
-  if (options_.observe_only) return fail(Errc::safety, fmt::format("{}: {}: observe-only connection does not write", options_.name, s.where()));
+  if (options_.observe_only)
+    return fail(Errc::safety, fmt::format("{}: {}: observe-only connection does not write", options_.name, s.where()));
   auto words = encode_signal(s, value);
-  if (!words) return tl::unexpected(Error{words.error().code, fmt::format("{}: {}", options_.name, words.error().message)});
+  if (!words)
+    return tl::unexpected(Error{words.error().code, fmt::format("{}: {}", options_.name, words.error().message)});
   Result<void> w;
   if (s.kind == RegisterKind::coil) {
     w = transact<void>(s.where(), [&] { return client_->write_coil(s.addr, (*words)[0] != 0); });

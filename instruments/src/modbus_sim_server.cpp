@@ -64,7 +64,9 @@ struct ModbusSimServer::Impl {
 Result<SimFault> parse_sim_fault(std::string_view spec) {
   SimFault f;
   std::string_view s = spec;
-  auto bad = [&](std::string_view why) { return fail(Errc::invalid_argument, fmt::format("fault '{}': {}", spec, why)); };
+  auto bad = [&](std::string_view why) {
+    return fail(Errc::invalid_argument, fmt::format("fault '{}': {}", spec, why));
+  };
   auto to_ms = [](std::string_view t, std::chrono::milliseconds& out) {
     long v = 0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
@@ -82,10 +84,15 @@ Result<SimFault> parse_sim_fault(std::string_view spec) {
     s = s.substr(0, eq);
   }
   using K = SimFault::Kind;
-  static const std::pair<std::string_view, K> names[] = {
-      {"interlock-open", K::interlock_open}, {"interlock-close", K::interlock_close}, {"overtemp", K::overtemp},
-      {"overtemp-clear", K::overtemp_clear}, {"hang", K::hang}, {"resume", K::resume}, {"late", K::late},
-      {"drop", K::drop}, {"exit", K::exit}};
+  static const std::pair<std::string_view, K> names[] = {{"interlock-open", K::interlock_open},
+                                                         {"interlock-close", K::interlock_close},
+                                                         {"overtemp", K::overtemp},
+                                                         {"overtemp-clear", K::overtemp_clear},
+                                                         {"hang", K::hang},
+                                                         {"resume", K::resume},
+                                                         {"late", K::late},
+                                                         {"drop", K::drop},
+                                                         {"exit", K::exit}};
   bool found = false;
   for (const auto& [n, k] : names)
     if (n == s) {
@@ -93,7 +100,8 @@ Result<SimFault> parse_sim_fault(std::string_view spec) {
       found = true;
     }
   if (!found)
-    return bad("unknown fault (interlock-open, interlock-close, overtemp, overtemp-clear, hang, resume, late=MS, drop, exit)");
+    return bad(
+        "unknown fault (interlock-open, interlock-close, overtemp, overtemp-clear, hang, resume, late=MS, drop, exit)");
   if (f.kind == K::late) {
     if (!to_ms(value, f.late) || f.late.count() > 60000) return bad("late=MS needs MS in 0 ... 60000");
   } else if (!value.empty()) {
@@ -103,7 +111,9 @@ Result<SimFault> parse_sim_fault(std::string_view spec) {
 }
 
 ModbusSimServer::ModbusSimServer(LaserSimConfig config, int unit_id)
-    : impl_(std::make_unique<Impl>()), device_(std::make_unique<LaserSimDevice>(config, Clk::now())), unit_id_(unit_id) {
+    : impl_(std::make_unique<Impl>()),
+      device_(std::make_unique<LaserSimDevice>(config, Clk::now())),
+      unit_id_(unit_id) {
   impl_->map = modbus_mapping_new(LaserSimDevice::k_coils, 0, LaserSimDevice::k_holding, LaserSimDevice::k_input);
 }
 
@@ -140,7 +150,8 @@ Result<std::string> ModbusSimServer::open_pty(const std::string& link_path) {
   if (!link_path.empty()) {
     ::unlink(link_path.c_str());
     if (::symlink(name, link_path.c_str()) != 0)
-      return fail(Errc::io_error, fmt::format("sim laser: cannot create {} -> {}: {}", link_path, name, std::strerror(errno)));
+      return fail(Errc::io_error,
+                  fmt::format("sim laser: cannot create {} -> {}: {}", link_path, name, std::strerror(errno)));
     impl_->link_path = link_path;
   }
   return std::string(name);
@@ -179,7 +190,10 @@ void ModbusSimServer::apply(const SimFault& f) {
     case K::overtemp: device_->set_overtemp(true); break;
     case K::overtemp_clear: device_->set_overtemp(false); break;
     case K::hang: impl_->hang = true; break;
-    case K::resume: impl_->hang = false; impl_->late = std::chrono::milliseconds(0); break;
+    case K::resume:
+      impl_->hang = false;
+      impl_->late = std::chrono::milliseconds(0);
+      break;
     case K::late: impl_->late = f.late; break;
     case K::drop:
       for (int fd : impl_->clients) ::close(fd);
@@ -191,9 +205,7 @@ void ModbusSimServer::apply(const SimFault& f) {
         impl_->master_fd = impl_->slave_fd = -1;
       }
       break;
-    case K::exit:
-      exit_requested_ = true;
-      break;
+    case K::exit: exit_requested_ = true; break;
   }
 }
 
@@ -248,7 +260,8 @@ void ModbusSimServer::serve_once(int timeout_ms, int control_fd) {
       if (c >= 0) impl_->clients.push_back(c);
       continue;
     }
-    const bool still_open = p.fd == impl_->master_fd || std::find(impl_->clients.begin(), impl_->clients.end(), p.fd) != impl_->clients.end();
+    const bool still_open = p.fd == impl_->master_fd ||
+                            std::find(impl_->clients.begin(), impl_->clients.end(), p.fd) != impl_->clients.end();
     if (!still_open) continue;  // closed by a `drop` fault during this cycle
     modbus_set_socket(impl_->ctx, p.fd);
     const int rc = modbus_receive(impl_->ctx, impl_->query);
@@ -284,7 +297,8 @@ void ModbusSimServer::handle_request(int fd, int length) {
     case MODBUS_FC_READ_COILS: {
       std::vector<bool> bits;
       code = device_->read_coils(addr, count, bits);
-      for (std::size_t i = 0; code == 0 && i < bits.size(); ++i) map->tab_bits[static_cast<std::size_t>(addr) + i] = bits[i] ? 1 : 0;
+      for (std::size_t i = 0; code == 0 && i < bits.size(); ++i)
+        map->tab_bits[static_cast<std::size_t>(addr) + i] = bits[i] ? 1 : 0;
       break;
     }
     case MODBUS_FC_READ_HOLDING_REGISTERS:
@@ -306,7 +320,8 @@ void ModbusSimServer::handle_request(int fd, int length) {
         code = modbus_exception::illegal_address;
         break;
       }
-      for (int i = 0; i < count && code == 0; ++i) code = device_->write_coil(addr + i, (q[h + 6 + i / 8] >> (i % 8)) & 1, now);
+      for (int i = 0; i < count && code == 0; ++i)
+        code = device_->write_coil(addr + i, (q[h + 6 + i / 8] >> (i % 8)) & 1, now);
       break;
     }
     case MODBUS_FC_WRITE_SINGLE_REGISTER: {
@@ -324,8 +339,7 @@ void ModbusSimServer::handle_request(int fd, int length) {
       code = device_->write_registers(addr, values, false, now);
       break;
     }
-    default:
-      code = modbus_exception::illegal_function;
+    default: code = modbus_exception::illegal_function;
   }
   if (code != modbus_exception::none) {
     modbus_reply_exception(ctx, q, code);

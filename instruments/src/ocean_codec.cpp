@@ -13,11 +13,10 @@ Result<std::vector<std::uint16_t>> decode_ocean_frame(std::span<const std::uint8
     return fail(Errc::device, "ocean frame has " + std::to_string(frame.size()) + " bytes, the model expects " +
                                   std::to_string(expected) + " (" + std::to_string(pixels) + " pixels + sync)");
   if (frame.back() != k_ocean_sync_byte)
-    return fail(Errc::device, "ocean frame out of synchronization: last byte is " +
-                                  std::to_string(frame.back()) + ", not 0x69");
+    return fail(Errc::device,
+                "ocean frame out of synchronization: last byte is " + std::to_string(frame.back()) + ", not 0x69");
   std::vector<std::uint16_t> px(pixels);
-  for (std::size_t i = 0; i < pixels; ++i)
-    px[i] = static_cast<std::uint16_t>(frame[2 * i] | (frame[2 * i + 1] << 8));
+  for (std::size_t i = 0; i < pixels; ++i) px[i] = static_cast<std::uint16_t>(frame[2 * i] | (frame[2 * i + 1] << 8));
   return px;
 }
 
@@ -36,12 +35,13 @@ Result<std::string> decode_ocean_slot(std::span<const std::uint8_t> reply, int s
 Result<double> parse_ocean_slot_number(std::string_view text, int slot) {
   std::string_view t = text;
   while (!t.empty() && (t.front() == ' ' || t.front() == '\t')) t.remove_prefix(1);
-  while (!t.empty() && (t.back() == ' ' || t.back() == '\t' || t.back() == '\r' || t.back() == '\n')) t.remove_suffix(1);
+  while (!t.empty() && (t.back() == ' ' || t.back() == '\t' || t.back() == '\r' || t.back() == '\n'))
+    t.remove_suffix(1);
   double v = 0;
   auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
   if (t.empty() || ec != std::errc{} || ptr != t.data() + t.size() || !std::isfinite(v))
-    return fail(Errc::parse_error, "eeprom slot " + std::to_string(slot) + ": '" + std::string(text) +
-                                       "' is not a number");
+    return fail(Errc::parse_error,
+                "eeprom slot " + std::to_string(slot) + ": '" + std::string(text) + "' is not a number");
   return v;
 }
 

@@ -59,7 +59,9 @@ Result<void> OceanSpectrometer::connect() {
   if (auto r = send({ocean_op::query_status}); !r) return r;
   auto status = read_reply(16);
   if (!status) return tl::unexpected(status.error());
-  if (status->size() < 16) return fail(Errc::device, identity_.model + " status reply is " + std::to_string(status->size()) + " bytes, not 16");
+  if (status->size() < 16)
+    return fail(Errc::device,
+                identity_.model + " status reply is " + std::to_string(status->size()) + " bytes, not 16");
   if ((*status)[14] == 0x80) {
     spectrum_ep_ = model_.spectrum_ep_high_speed;
   } else if ((*status)[14] == 0x00) {
@@ -130,7 +132,8 @@ Result<void> OceanSpectrometer::read_eeprom() {
   if (!order_text) return tl::unexpected(order_text.error());
   auto order = parse_ocean_slot_number(*order_text, 14);
   nonlinearity_.clear();
-  if (order && *order >= 1 && *order <= 7) nonlinearity_.assign(nl.begin(), nl.begin() + static_cast<std::ptrdiff_t>(*order) + 1);
+  if (order && *order >= 1 && *order <= 7)
+    nonlinearity_.assign(nl.begin(), nl.begin() + static_cast<std::ptrdiff_t>(*order) + 1);
   auto sat = slot_text(k_ocean_saturation_slot);
   if (!sat) return tl::unexpected(sat.error());
   const double s = std::stod(*sat);
@@ -140,12 +143,14 @@ Result<void> OceanSpectrometer::read_eeprom() {
 
 Result<void> OceanSpectrometer::apply_settings() {
   const auto sent = static_cast<std::uint32_t>(integration_.count() / model_.integration_unit_us);
-  std::array<std::uint8_t, 5> cmd{ocean_op::set_integration, static_cast<std::uint8_t>(sent & 0xFF),
-                                  static_cast<std::uint8_t>((sent >> 8) & 0xFF),
-                                  static_cast<std::uint8_t>((sent >> 16) & 0xFF), static_cast<std::uint8_t>(sent >> 24)};
+  std::array<std::uint8_t, 5> cmd{
+      ocean_op::set_integration, static_cast<std::uint8_t>(sent & 0xFF), static_cast<std::uint8_t>((sent >> 8) & 0xFF),
+      static_cast<std::uint8_t>((sent >> 16) & 0xFF), static_cast<std::uint8_t>(sent >> 24)};
   if (auto r = send(cmd); !r) return r;
   const auto trig = model_.trigger_normal;
-  if (auto r = send({ocean_op::set_trigger_mode, static_cast<std::uint8_t>(trig & 0xFF), static_cast<std::uint8_t>(trig >> 8)}); !r)
+  if (auto r = send(
+          {ocean_op::set_trigger_mode, static_cast<std::uint8_t>(trig & 0xFF), static_cast<std::uint8_t>(trig >> 8)});
+      !r)
     return r;
   ++generation_;
   return {};
@@ -207,7 +212,8 @@ Result<std::vector<std::uint16_t>> OceanSpectrometer::good_frame() {
     log_.warn(identity_.model, "frame", f.error().message);
     drain();
     if (bad_in_a_row >= 3) {
-      if (recovered) return fail(Errc::device, identity_.model + ": 3 consecutive bad frames after recovery: " + f.error().message);
+      if (recovered)
+        return fail(Errc::device, identity_.model + ": 3 consecutive bad frames after recovery: " + f.error().message);
       // docs/protocols.md, "Ocean frames and corrections": three bad frames in a row -> reopen,
       // re-initialise, re-apply settings.
       if (auto r = reconnect(); !r) return tl::unexpected(r.error());
@@ -243,11 +249,13 @@ Result<SpectrumFrame> OceanSpectrometer::acquire(const AcquireOptions& options, 
   out.saturated_pixels = static_cast<std::size_t>(
       std::count_if(out.raw.begin(), out.raw.end(), [&](std::uint16_t v) { return v >= saturation_; }));
   if (averaging_ > 1) out.processing.push_back("average(" + std::to_string(averaging_) + ")");
-  auto c = correct_ocean_counts(out.counts, model_.electric_dark, nonlinearity_, options.electric_dark, options.nonlinearity);
+  auto c = correct_ocean_counts(out.counts, model_.electric_dark, nonlinearity_, options.electric_dark,
+                                options.nonlinearity);
   if (c.dark_applied)
     out.processing.push_back("electric_dark(pixels " + std::to_string(model_.electric_dark.first) + "-" +
                              std::to_string(model_.electric_dark.second) + ")");
-  if (c.nonlinearity_applied) out.processing.push_back("nonlinearity(order " + std::to_string(nonlinearity_.size() - 1) + ")");
+  if (c.nonlinearity_applied)
+    out.processing.push_back("nonlinearity(order " + std::to_string(nonlinearity_.size() - 1) + ")");
   if (!c.warning.empty()) log_.warn(identity_.model, "nonlinearity", c.warning);
   out.timestamp_utc = spectra::utc_now_iso8601();
   return out;

@@ -12,15 +12,21 @@
 namespace ramanbench::instruments {
 namespace {
 
-const std::map<std::string_view, LaserState> k_state_names = {
-    {"OFF", LaserState::off}, {"ARMED", LaserState::armed}, {"WARMUP", LaserState::warmup},
-    {"EMITTING", LaserState::emitting}, {"FAULT", LaserState::fault}};
+const std::map<std::string_view, LaserState> k_state_names = {{"OFF", LaserState::off},
+                                                              {"ARMED", LaserState::armed},
+                                                              {"WARMUP", LaserState::warmup},
+                                                              {"EMITTING", LaserState::emitting},
+                                                              {"FAULT", LaserState::fault}};
 
 const std::map<std::string_view, std::uint16_t> k_fault_names = {
-    {"INTERLOCK", laser_fault::interlock}, {"WATCHDOG", laser_fault::watchdog},
-    {"DIODE_OVERTEMP", laser_fault::diode_overtemp}, {"TEC", laser_fault::tec},
-    {"OVERCURRENT", laser_fault::overcurrent}, {"POWER_DEVIATION", laser_fault::power_deviation},
-    {"SUPPLY", laser_fault::supply}, {"WAVELENGTH_UNLOCKED", laser_fault::wavelength_unlocked},
+    {"INTERLOCK", laser_fault::interlock},
+    {"WATCHDOG", laser_fault::watchdog},
+    {"DIODE_OVERTEMP", laser_fault::diode_overtemp},
+    {"TEC", laser_fault::tec},
+    {"OVERCURRENT", laser_fault::overcurrent},
+    {"POWER_DEVIATION", laser_fault::power_deviation},
+    {"SUPPLY", laser_fault::supply},
+    {"WAVELENGTH_UNLOCKED", laser_fault::wavelength_unlocked},
     {"INTERNAL", laser_fault::internal}};
 
 std::optional<long long> parse_int_key(const std::string& key) {
@@ -34,47 +40,62 @@ std::optional<long long> parse_int_key(const std::string& key) {
   }
 }
 
-bool is_fault_signal(std::string_view name) { return name == "faults" || name.starts_with("faults_") || name == "fault_code"; }
+bool is_fault_signal(std::string_view name) {
+  return name == "faults" || name.starts_with("faults_") || name == "fault_code";
+}
 
 Result<SignalMap> parse_signal(const ConfigTable& t, const std::string& name, bool default_high_first) {
-  if (auto ok = t.allow_only({"fc", "addr", "type", "scale", "unit", "bit", "equals", "enum", "word_order",
-                              "fault_bits", "fault_enum"});
+  if (auto ok = t.allow_only(
+          {"fc", "addr", "type", "scale", "unit", "bit", "equals", "enum", "word_order", "fault_bits", "fault_enum"});
       !ok)
     return tl::unexpected(ok.error());
   SignalMap s;
   s.name = name;
   auto fc = t.integer("fc");
   if (!fc) return tl::unexpected(fc.error());
-  if (!*fc) return tl::unexpected(t.error_at("fc", "is required (1/5 coil, 2 discrete input, 3/6/16 holding, 4 input)"));
+  if (!*fc)
+    return tl::unexpected(t.error_at("fc", "is required (1/5 coil, 2 discrete input, 3/6/16 holding, 4 input)"));
   s.fc = static_cast<int>(**fc);
   switch (s.fc) {
-    case 1: case 5: case 15: s.kind = RegisterKind::coil; break;
+    case 1:
+    case 5:
+    case 15: s.kind = RegisterKind::coil; break;
     case 2: s.kind = RegisterKind::discrete_input; break;
-    case 3: case 6: case 16: s.kind = RegisterKind::holding; break;
+    case 3:
+    case 6:
+    case 16: s.kind = RegisterKind::holding; break;
     case 4: s.kind = RegisterKind::input; break;
-    default: return tl::unexpected(t.error_at("fc", fmt::format("function code {} is not 1, 2, 3, 4, 5, 6, 15 or 16", s.fc)));
+    default:
+      return tl::unexpected(t.error_at("fc", fmt::format("function code {} is not 1, 2, 3, 4, 5, 6, 15 or 16", s.fc)));
   }
   auto addr = t.integer("addr");
   if (!addr) return tl::unexpected(addr.error());
   if (!*addr) return tl::unexpected(t.error_at("addr", "is required"));
-  if (**addr < 0 || **addr > 65535) return tl::unexpected(t.error_at("addr", "must be 0 ... 65535 (zero-based PDU address)"));
+  if (**addr < 0 || **addr > 65535)
+    return tl::unexpected(t.error_at("addr", "must be 0 ... 65535 (zero-based PDU address)"));
   s.addr = static_cast<int>(**addr);
   const bool bitwise = s.kind == RegisterKind::coil || s.kind == RegisterKind::discrete_input;
   auto type = t.string_or("type", bitwise ? "bool" : "u16");
   if (!type) return tl::unexpected(type.error());
-  static const std::map<std::string_view, ValueType> types = {
-      {"bool", ValueType::boolean}, {"u16", ValueType::u16}, {"i16", ValueType::i16}, {"u32", ValueType::u32}, {"i32", ValueType::i32}};
+  static const std::map<std::string_view, ValueType> types = {{"bool", ValueType::boolean},
+                                                              {"u16", ValueType::u16},
+                                                              {"i16", ValueType::i16},
+                                                              {"u32", ValueType::u32},
+                                                              {"i32", ValueType::i32}};
   const auto ti = types.find(*type);
-  if (ti == types.end()) return tl::unexpected(t.error_at("type", fmt::format("unknown type '{}' (bool, u16, i16, u32, i32)", *type)));
+  if (ti == types.end())
+    return tl::unexpected(t.error_at("type", fmt::format("unknown type '{}' (bool, u16, i16, u32, i32)", *type)));
   s.type = ti->second;
   if (bitwise != (s.type == ValueType::boolean))
-    return tl::unexpected(t.error_at("type", bitwise ? "coils and discrete inputs are bool" : "registers are u16, i16, u32 or i32"));
+    return tl::unexpected(
+        t.error_at("type", bitwise ? "coils and discrete inputs are bool" : "registers are u16, i16, u32 or i32"));
   if (s.fc == 6 && s.words() == 2)
     return tl::unexpected(t.error_at("fc", "a 32-bit value needs FC16 (both halves in one write), not FC06"));
   auto scale = t.number_or("scale", 1.0);
   if (!scale) return tl::unexpected(scale.error());
   if (!(*scale > 0.0) || *scale < 1e-9 || *scale > 1e9)
-    return tl::unexpected(t.error_at("scale", fmt::format("impossible scale {} (must be > 0, within 1e-9 ... 1e9)", *scale)));
+    return tl::unexpected(
+        t.error_at("scale", fmt::format("impossible scale {} (must be > 0, within 1e-9 ... 1e9)", *scale)));
   if (bitwise && *scale != 1.0) return tl::unexpected(t.error_at("scale", "a bool has no scale"));
   s.scale = *scale;
   auto unit = t.string_or("unit", "");
@@ -88,7 +109,8 @@ Result<SignalMap> parse_signal(const ConfigTable& t, const std::string& name, bo
   auto bit = t.integer("bit");
   if (!bit) return tl::unexpected(bit.error());
   if (*bit) {
-    if (bitwise || **bit < 0 || **bit > 15 || s.words() != 1) return tl::unexpected(t.error_at("bit", "must be 0 ... 15 of a 16-bit register"));
+    if (bitwise || **bit < 0 || **bit > 15 || s.words() != 1)
+      return tl::unexpected(t.error_at("bit", "must be 0 ... 15 of a 16-bit register"));
     s.bit = static_cast<int>(**bit);
   }
   auto equals = t.integer("equals");
@@ -104,7 +126,8 @@ Result<SignalMap> parse_signal(const ConfigTable& t, const std::string& name, bo
       const auto code = parse_int_key(k);
       const auto st = k_state_names.find(*v);
       if (!code || st == k_state_names.end())
-        return tl::unexpected((*e)->error_at(k, "expected INTEGER = \"OFF\"|\"ARMED\"|\"WARMUP\"|\"EMITTING\"|\"FAULT\""));
+        return tl::unexpected(
+            (*e)->error_at(k, "expected INTEGER = \"OFF\"|\"ARMED\"|\"WARMUP\"|\"EMITTING\"|\"FAULT\""));
       s.states[static_cast<int>(*code)] = st->second;
     }
   }
@@ -112,15 +135,18 @@ Result<SignalMap> parse_signal(const ConfigTable& t, const std::string& name, bo
     auto ft = t.table(key);
     if (!ft) return tl::unexpected(ft.error());
     if (!*ft) continue;
-    if (!is_fault_signal(name)) return tl::unexpected(t.error_at(key, "only fault signals (faults, faults_N, fault_code) map fault bits"));
+    if (!is_fault_signal(name))
+      return tl::unexpected(t.error_at(key, "only fault signals (faults, faults_N, fault_code) map fault bits"));
     for (const auto& k : (*ft)->keys()) {
       auto v = (*ft)->required_string(k);
       if (!v) return tl::unexpected(v.error());
       const auto code = parse_int_key(k);
       const auto f = k_fault_names.find(*v);
       if (!code || *code < 0 || *code > 65535 || f == k_fault_names.end())
-        return tl::unexpected((*ft)->error_at(k, "expected MASK_OR_CODE = \"INTERLOCK\"|\"WATCHDOG\"|\"DIODE_OVERTEMP\"|\"TEC\"|"
-                                                 "\"OVERCURRENT\"|\"POWER_DEVIATION\"|\"SUPPLY\"|\"WAVELENGTH_UNLOCKED\"|\"INTERNAL\""));
+        return tl::unexpected(
+            (*ft)->error_at(k,
+                            "expected MASK_OR_CODE = \"INTERLOCK\"|\"WATCHDOG\"|\"DIODE_OVERTEMP\"|\"TEC\"|"
+                            "\"OVERCURRENT\"|\"POWER_DEVIATION\"|\"SUPPLY\"|\"WAVELENGTH_UNLOCKED\"|\"INTERNAL\""));
       if (std::string_view(key) == "fault_bits")
         s.fault_bits[static_cast<std::uint16_t>(*code)] |= f->second;
       else
@@ -144,8 +170,8 @@ Result<void> check_overlaps(const DeviceProfile& p, const ConfigTable& signals) 
       if (!overlap) continue;
       if (a.bit && b.bit && *a.bit != *b.bit) continue;
       auto t = signals.table(b.name);
-      return tl::unexpected((*t)->error_at("addr", fmt::format("{} overlaps signal '{}' at {} {}", b.where(), a.name,
-                                                               to_string(a.kind), a.addr)));
+      return tl::unexpected((*t)->error_at(
+          "addr", fmt::format("{} overlaps signal '{}' at {} {}", b.where(), a.name, to_string(a.kind), a.addr)));
     }
   return {};
 }
@@ -170,15 +196,36 @@ const SignalMap* DeviceProfile::find(std::string_view signal) const {
 }
 
 const std::vector<SignalSpec>& known_signals() {
-  static const std::vector<SignalSpec> k = {
-      {"state", true}, {"emission_enable", true}, {"power_setpoint", true}, {"shutter", false},
-      {"clear_fault", false}, {"wavelength_setpoint", false}, {"tec_setpoint", false}, {"watchdog_timeout", false},
-      {"heartbeat", false}, {"warmup", false}, {"actual_power", false}, {"actual_wavelength", false},
-      {"diode_temp", false}, {"tec_temp", false}, {"interlock_closed", false}, {"shutter_open", false},
-      {"diode_current_on", false}, {"tec_stable", false}, {"faults", false}, {"faults_2", false},
-      {"faults_3", false}, {"faults_4", false}, {"fault_code", false}, {"fw_version", false},
-      {"map_version", false}, {"max_power", false}, {"tune_min", false}, {"tune_max", false},
-      {"actual_current_percent", false}, {"diode_current", false}};
+  static const std::vector<SignalSpec> k = {{"state", true},
+                                            {"emission_enable", true},
+                                            {"power_setpoint", true},
+                                            {"shutter", false},
+                                            {"clear_fault", false},
+                                            {"wavelength_setpoint", false},
+                                            {"tec_setpoint", false},
+                                            {"watchdog_timeout", false},
+                                            {"heartbeat", false},
+                                            {"warmup", false},
+                                            {"actual_power", false},
+                                            {"actual_wavelength", false},
+                                            {"diode_temp", false},
+                                            {"tec_temp", false},
+                                            {"interlock_closed", false},
+                                            {"shutter_open", false},
+                                            {"diode_current_on", false},
+                                            {"tec_stable", false},
+                                            {"faults", false},
+                                            {"faults_2", false},
+                                            {"faults_3", false},
+                                            {"faults_4", false},
+                                            {"fault_code", false},
+                                            {"fw_version", false},
+                                            {"map_version", false},
+                                            {"max_power", false},
+                                            {"tune_min", false},
+                                            {"tune_max", false},
+                                            {"actual_current_percent", false},
+                                            {"diode_current", false}};
   return k;
 }
 
@@ -219,7 +266,8 @@ Result<DeviceProfile> parse_profile(std::string_view toml_text, std::string sour
     return tl::unexpected(d.error_at("word_order", "must be \"high_first\" or \"low_first\""));
   auto wd = d.string_or("watchdog", "none");
   if (!wd) return tl::unexpected(wd.error());
-  if (*wd != "register" && *wd != "none") return tl::unexpected(d.error_at("watchdog", "must be \"register\" or \"none\""));
+  if (*wd != "register" && *wd != "none")
+    return tl::unexpected(d.error_at("watchdog", "must be \"register\" or \"none\""));
   p.has_watchdog = *wd == "register";
   auto mv = d.integer("map_version");
   if (!mv) return tl::unexpected(mv.error());
@@ -229,7 +277,8 @@ Result<DeviceProfile> parse_profile(std::string_view toml_text, std::string sour
   p.armed_when_off = *awo;
   auto wl = d.number("wavelength_nm");
   if (!wl) return tl::unexpected(wl.error());
-  if (*wl && !(**wl > 100.0 && **wl < 20000.0)) return tl::unexpected(d.error_at("wavelength_nm", "must be 100 ... 20000 nm"));
+  if (*wl && !(**wl > 100.0 && **wl < 20000.0))
+    return tl::unexpected(d.error_at("wavelength_nm", "must be 100 ... 20000 nm"));
   p.wavelength_nm = *wl;
 
   auto sig = root.table("signal");
@@ -281,8 +330,9 @@ Result<DeviceProfile> find_profile(std::string_view profile, const std::filesyst
     if (p) p->id = name;
     return p;
   }
-  return fail(Errc::not_found, fmt::format("profile '{}': no {}.toml in {}", name, name,
-                                           search_dir.empty() ? std::string("(no profile directory)") : search_dir.string()));
+  return fail(Errc::not_found,
+              fmt::format("profile '{}': no {}.toml in {}", name, name,
+                          search_dir.empty() ? std::string("(no profile directory)") : search_dir.string()));
 }
 
 double decode_signal(const SignalMap& s, const std::uint16_t* words) {
@@ -309,15 +359,30 @@ Result<std::vector<std::uint16_t>> encode_signal(const SignalMap& s, double valu
   double lo = 0.0;
   double hi = 0.0;
   switch (s.type) {
-    case ValueType::boolean: lo = 0; hi = 1; break;
-    case ValueType::u16: lo = 0; hi = 65535; break;
-    case ValueType::i16: lo = -32768; hi = 32767; break;
-    case ValueType::u32: lo = 0; hi = 4294967295.0; break;
-    case ValueType::i32: lo = -2147483648.0; hi = 2147483647.0; break;
+    case ValueType::boolean:
+      lo = 0;
+      hi = 1;
+      break;
+    case ValueType::u16:
+      lo = 0;
+      hi = 65535;
+      break;
+    case ValueType::i16:
+      lo = -32768;
+      hi = 32767;
+      break;
+    case ValueType::u32:
+      lo = 0;
+      hi = 4294967295.0;
+      break;
+    case ValueType::i32:
+      lo = -2147483648.0;
+      hi = 2147483647.0;
+      break;
   }
   if (raw < lo || raw > hi)
-    return fail(Errc::invalid_argument, fmt::format("{}: {} {} does not fit the register ({} ... {} {})", s.where(), value, s.unit,
-                                                    lo * s.scale, hi * s.scale, s.unit));
+    return fail(Errc::invalid_argument, fmt::format("{}: {} {} does not fit the register ({} ... {} {})", s.where(),
+                                                    value, s.unit, lo * s.scale, hi * s.scale, s.unit));
   if (s.words() == 1) {
     const auto v = static_cast<long long>(raw);
     return std::vector<std::uint16_t>{static_cast<std::uint16_t>(v & 0xFFFF)};

@@ -11,17 +11,35 @@ namespace {
 SampleModel polystyrene() {
   // ASTM E1840-96 positions; heights roughly as in a 785 nm polystyrene spectrum.
   return {"polystyrene",
-          {{620.9, 0.25, 6}, {795.8, 0.12, 8}, {1001.4, 1.0, 5}, {1031.8, 0.35, 6}, {1155.3, 0.2, 8},
-           {1450.5, 0.15, 12}, {1583.1, 0.15, 8}, {1602.3, 0.4, 8}, {2852.4, 0.15, 14}, {2904.5, 0.3, 18},
+          {{620.9, 0.25, 6},
+           {795.8, 0.12, 8},
+           {1001.4, 1.0, 5},
+           {1031.8, 0.35, 6},
+           {1155.3, 0.2, 8},
+           {1450.5, 0.15, 12},
+           {1583.1, 0.15, 8},
+           {1602.3, 0.4, 8},
+           {2852.4, 0.15, 14},
+           {2904.5, 0.3, 18},
            {3054.3, 0.6, 12}},
-          40, 0.3};
+          40,
+          0.3};
 }
 SampleModel cyclohexane() {
   return {"cyclohexane",
-          {{384.1, 0.1, 8}, {426.3, 0.2, 8}, {801.3, 1.0, 5}, {1028.3, 0.45, 6}, {1157.6, 0.15, 8},
-           {1266.4, 0.25, 8}, {1444.4, 0.4, 10}, {2664.4, 0.08, 10}, {2852.9, 0.9, 12}, {2923.8, 0.8, 14},
+          {{384.1, 0.1, 8},
+           {426.3, 0.2, 8},
+           {801.3, 1.0, 5},
+           {1028.3, 0.45, 6},
+           {1157.6, 0.15, 8},
+           {1266.4, 0.25, 8},
+           {1444.4, 0.4, 10},
+           {2664.4, 0.08, 10},
+           {2852.9, 0.9, 12},
+           {2923.8, 0.8, 14},
            {2938.3, 0.9, 12}},
-          30, 0.05};
+          30,
+          0.05};
 }
 SampleModel silicon() {
   // First-order optical phonon (NMIJ CRM 5606-a value) and the weak second-order band.
@@ -32,17 +50,20 @@ SampleModel rb_film() {
   // ~735 nm up, and the broad 700 / 1450 and the shifted 1500 / 1600 modes only at long (paper: 1100 nm;
   // here >= 900 nm, so a silicon detector still sees them) excitation.
   return {"rb-film",
-          {{1250, 1.0, 30}, {1300, 0.3, 30, 700}, {700, 0.6, 60, 900}, {1450, 0.7, 60, 900},
-           {1500, 0.5, 40, 900}, {1600, 0.5, 40, 900}},
-          15, 0.6};
+          {{1250, 1.0, 30},
+           {1300, 0.3, 30, 700},
+           {700, 0.6, 60, 900},
+           {1450, 0.7, 60, 900},
+           {1500, 0.5, 40, 900},
+           {1600, 0.5, 40, 900}},
+          15,
+          0.6};
 }
 
 // The same film by physics alone: its two bands at every excitation, so any difference between
 // excitations comes from the nu^4 scattering law and the detector's quantum efficiency, none
 // from bands the paper reports at one wavelength.
-SampleModel rb_film_physics() {
-  return {"rb-film-physics", {{1250, 1.0, 30}, {1300, 0.3, 30}}, 15, 0.6};
-}
+SampleModel rb_film_physics() { return {"rb-film-physics", {{1250, 1.0, 30}, {1300, 0.3, 30}}, 15, 0.6}; }
 
 }  // namespace
 
@@ -51,8 +72,9 @@ std::string describe_inputs(const SampleModel& m) {
   for (const auto& b : m.bands) {
     if (!out.empty()) out += ", ";
     out += std::to_string(static_cast<int>(std::lround(b.shift_cm1)));
-    out += b.min_excitation_nm > 0 ? " cm-1 (from " + std::to_string(static_cast<int>(std::lround(b.min_excitation_nm))) + " nm only)"
-                                   : " cm-1 (every excitation)";
+    out += b.min_excitation_nm > 0
+               ? " cm-1 (from " + std::to_string(static_cast<int>(std::lround(b.min_excitation_nm))) + " nm only)"
+               : " cm-1 (every excitation)";
   }
   return out;
 }
@@ -95,7 +117,7 @@ DetectorModel ingaas_detector() {
   DetectorModel d;
   d.material = DetectorMaterial::ingaas;
   d.bias_counts = 1500;
-  d.dark_counts_per_ms = 6;   // TEC-cooled to about -15 degC, still far above silicon
+  d.dark_counts_per_ms = 6;  // TEC-cooled to about -15 degC, still far above silicon
   d.read_noise_counts = 18;
   d.gain_counts_per_electron = 0.4;
   return d;

@@ -38,7 +38,9 @@ class UnplugAfter final : public Spectrometer {
   std::optional<double> excitation_nm() const override { return inner_->excitation_nm(); }
   std::optional<double> saturation_counts() const override { return inner_->saturation_counts(); }
   Result<double> detector_temperature_c() override { return inner_->detector_temperature_c(); }
-  Result<void> set_cooler(bool on, std::optional<double> setpoint_c) override { return inner_->set_cooler(on, setpoint_c); }
+  Result<void> set_cooler(bool on, std::optional<double> setpoint_c) override {
+    return inner_->set_cooler(on, setpoint_c);
+  }
   std::optional<std::pair<double, double>> cooler_range_c() const override { return inner_->cooler_range_c(); }
   BuiltinLaser* builtin_laser() override { return inner_->builtin_laser(); }
   Result<std::vector<std::uint8_t>> eeprom_dump() override { return inner_->eeprom_dump(); }
@@ -79,9 +81,12 @@ Result<SimUnitOptions> sim_unit_options(const SpectrometerUri& uri, std::string_
   if (auto board = uri.param("board")) {
     if (uri.sim_model != "wasatch-785")
       return fail(Errc::unsupported, "uri '" + std::string(text) + "': board applies to the Wasatch simulator only");
-    if (*board == "fx2") o.wasatch_product_id = sim_wasatch::k_pid_fx2_silicon;
-    else if (*board == "arm") o.wasatch_product_id = sim_wasatch::k_pid_arm;
-    else return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': board '" + *board + "' (fx2, arm)");
+    if (*board == "fx2")
+      o.wasatch_product_id = sim_wasatch::k_pid_fx2_silicon;
+    else if (*board == "arm")
+      o.wasatch_product_id = sim_wasatch::k_pid_arm;
+    else
+      return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': board '" + *board + "' (fx2, arm)");
   }
   return o;
 }
@@ -107,8 +112,9 @@ Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, c
   SimScene scene;
   const auto sample_name = uri->param("sample").value_or("polystyrene");
   auto sample = find_sample(sample_name);
-  if (!sample) return fail(Errc::not_found, "uri '" + std::string(text) + "': unknown sample '" + sample_name +
-                                                "' (polystyrene, cyclohexane, silicon, rb-film, none)");
+  if (!sample)
+    return fail(Errc::not_found, "uri '" + std::string(text) + "': unknown sample '" + sample_name +
+                                     "' (polystyrene, cyclohexane, silicon, rb-film, none)");
   scene.sample = *sample;
   if (options.laser) {
     scene.laser = options.laser;
@@ -119,7 +125,8 @@ Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, c
     scene.laser = [ill] { return ill; };
   }
   if (auto det = uri->param("detector")) {
-    if (*det == "ingaas") scene.detector = ingaas_detector();
+    if (*det == "ingaas")
+      scene.detector = ingaas_detector();
     else if (*det != "silicon")
       return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': detector '" + *det + "' (silicon, ingaas)");
   }
@@ -127,7 +134,8 @@ Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, c
     double lo = 0, hi = 0;
     char tail = 0;
     if (std::sscanf(r->c_str(), "%lf:%lf%c", &lo, &hi, &tail) != 2 || !(lo >= 150) || !(hi > lo) || hi > 3000)
-      return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': range_nm must be LO:HI in nm, 150 <= LO < HI <= 3000");
+      return fail(Errc::invalid_argument,
+                  "uri '" + std::string(text) + "': range_nm must be LO:HI in nm, 150 <= LO < HI <= 3000");
     if (uri->sim_model == "wasatch-785")
       return fail(Errc::unsupported, "uri '" + std::string(text) + "': range_nm applies to the Ocean simulators only");
     scene.range_nm = std::make_pair(lo, hi);
@@ -154,7 +162,8 @@ Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view text, c
     char* end = nullptr;
     const long long n = std::strtoll(u->c_str(), &end, 10);
     if (u->empty() || *end != '\0' || n < 0)
-      return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': unplug_after must be a count of acquisitions >= 0");
+      return fail(Errc::invalid_argument,
+                  "uri '" + std::string(text) + "': unplug_after must be a count of acquisitions >= 0");
     return std::unique_ptr<Spectrometer>(std::make_unique<UnplugAfter>(std::move(*opened), *dev, n));
   }
   return opened;

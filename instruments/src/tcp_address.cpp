@@ -50,7 +50,8 @@ std::string TcpAddress::text() const {
 }
 
 std::string unbracket_host(std::string_view host) {
-  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') return std::string(host.substr(1, host.size() - 2));
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+    return std::string(host.substr(1, host.size() - 2));
   return std::string(host);
 }
 

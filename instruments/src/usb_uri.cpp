@@ -27,8 +27,8 @@ Result<std::map<std::string, std::string>> parse_query(std::string_view q, std::
     if (item.empty()) continue;
     const auto eq = item.find('=');
     if (eq == std::string_view::npos || eq == 0)
-      return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': query item '" + std::string(item) +
-                                              "' is not KEY=VALUE");
+      return fail(Errc::invalid_argument,
+                  "uri '" + std::string(uri) + "': query item '" + std::string(item) + "' is not KEY=VALUE");
     out[std::string(item.substr(0, eq))] = std::string(item.substr(eq + 1));
   }
   return out;
@@ -76,13 +76,14 @@ Result<SpectrometerUri> parse_spectrometer_uri(std::string_view uri) {
   } else {
     if (path.empty()) return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': missing model after sim:");
     out.sim_model = std::string(path);
-    static constexpr std::array<std::string_view, 10> k_keys{"sample", "laser",  "seed",   "unplug_after", "range_nm",
-                                                            "detector", "eeprom", "serial", "speed",        "board"};
+    static constexpr std::array<std::string_view, 10> k_keys{"sample",   "laser",  "seed",   "unplug_after", "range_nm",
+                                                             "detector", "eeprom", "serial", "speed",        "board"};
     for (const auto& [k, v] : out.query)
       if (std::find(k_keys.begin(), k_keys.end(), k) == k_keys.end())
-        return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': unknown key '" + k +
-                                                "' (sample, laser, seed, unplug_after, range_nm, detector, eeprom, serial, "
-                                                "speed, board)");
+        return fail(Errc::invalid_argument,
+                    "uri '" + std::string(uri) + "': unknown key '" + k +
+                        "' (sample, laser, seed, unplug_after, range_nm, detector, eeprom, serial, "
+                        "speed, board)");
   }
   return out;
 }

@@ -11,7 +11,8 @@ double WasatchLaser::max_power_mw() const { return owner_.eeprom().max_laser_mw;
 Result<void> WasatchLaser::set_power_mw(double mw) {
   const auto& e = owner_.eeprom();
   if (!(mw >= 0) || mw > e.max_laser_mw)
-    return fail(Errc::invalid_argument, "laser power " + std::to_string(mw) + " mW outside 0.." + std::to_string(e.max_laser_mw) + " mW");
+    return fail(Errc::invalid_argument,
+                "laser power " + std::to_string(mw) + " mW outside 0.." + std::to_string(e.max_laser_mw) + " mW");
   const auto& c = e.laser_power_coeffs;
   const double percent = c[0] + mw * (c[1] + mw * (c[2] + mw * c[3]));
   if (mw == 0) {
@@ -27,7 +28,8 @@ Result<void> WasatchLaser::set_power_mw(double mw) {
     const auto width = static_cast<std::uint64_t>(
         std::clamp(std::round(percent * static_cast<double>(period_us) / 100.0), 1.0, static_cast<double>(period_us)));
     auto send40 = [&](std::uint8_t op, std::uint64_t v) {
-      return owner_.out_with_buffer(op, static_cast<std::uint16_t>(v & 0xFFFF), static_cast<std::uint16_t>((v >> 16) & 0xFFFF),
+      return owner_.out_with_buffer(op, static_cast<std::uint16_t>(v & 0xFFFF),
+                                    static_cast<std::uint16_t>((v >> 16) & 0xFFFF),
                                     static_cast<std::uint8_t>((v >> 32) & 0xFF));
     };
     if (auto r = send40(wasatch_op::modulation_period, period_us); !r) return r;
@@ -83,7 +85,9 @@ Result<void> WasatchLaser::set_watchdog(std::chrono::seconds period) {
   auto on = enabled();
   if (!on) return tl::unexpected(on.error());
   if (*on) return fail(Errc::safety, "the watchdog is only changed while the laser is off");
-  if (auto r = owner_.out(wasatch_op::second_tier, wasatch_op::set_watchdog, static_cast<std::uint16_t>(period.count())); !r)
+  if (auto r =
+          owner_.out(wasatch_op::second_tier, wasatch_op::set_watchdog, static_cast<std::uint16_t>(period.count()));
+      !r)
     return r;
   auto back = owner_.in(wasatch_op::second_tier, wasatch_op::get_watchdog, 0, 2);
   if (!back) return tl::unexpected(back.error());

@@ -42,8 +42,8 @@ Result<void> WasatchSpectrometer::send(std::uint8_t request, std::uint16_t value
   return {};
 }
 
-Result<std::vector<std::uint8_t>> WasatchSpectrometer::in(std::uint8_t request, std::uint16_t value, std::uint16_t index,
-                                                          std::size_t length) {
+Result<std::vector<std::uint8_t>> WasatchSpectrometer::in(std::uint8_t request, std::uint16_t value,
+                                                          std::uint16_t index, std::size_t length) {
   if (!usb_) return fail(Errc::not_found, identity_.model + ": not connected");
   std::vector<std::uint8_t> buf(length);
   auto r = usb_->control_in({k_wasatch_in, request, value, index}, buf, UsbTimeout(1000));
@@ -60,13 +60,15 @@ Result<void> WasatchSpectrometer::connect() {
     identity_.firmware = std::to_string((*fw)[3]) + "." + std::to_string((*fw)[2]) + "." + std::to_string((*fw)[1]) +
                          "." + std::to_string((*fw)[0]);
   }
-  if (auto fpga = in(wasatch_op::fpga_revision, 0, 0, 7); fpga) identity_.firmware += " FPGA " + std::string(fpga->begin(), fpga->end());
+  if (auto fpga = in(wasatch_op::fpga_revision, 0, 0, 7); fpga)
+    identity_.firmware += " FPGA " + std::string(fpga->begin(), fpga->end());
   WasatchPages pages{};
   for (std::uint16_t p = 0; p < k_wasatch_pages; ++p) {
     auto page = in(wasatch_op::second_tier, wasatch_op::read_eeprom, p, k_wasatch_page_bytes);
     if (!page) return tl::unexpected(page.error());
     if (page->size() != k_wasatch_page_bytes)
-      return fail(Errc::device, "wasatch eeprom page " + std::to_string(p) + ": " + std::to_string(page->size()) + " bytes, not 64");
+      return fail(Errc::device,
+                  "wasatch eeprom page " + std::to_string(p) + ": " + std::to_string(page->size()) + " bytes, not 64");
     std::copy(page->begin(), page->end(), pages[p].begin());
   }
   auto e = decode_wasatch_eeprom(pages);
@@ -121,7 +123,9 @@ std::optional<double> WasatchSpectrometer::excitation_nm() const {
 
 Result<void> WasatchSpectrometer::apply_integration() {
   const auto ms = static_cast<std::uint32_t>(integration_.count() / 1000);
-  if (auto r = out(wasatch_op::set_integration, static_cast<std::uint16_t>(ms & 0xFFFF), static_cast<std::uint16_t>((ms >> 16) & 0xFF)); !r)
+  if (auto r = out(wasatch_op::set_integration, static_cast<std::uint16_t>(ms & 0xFFFF),
+                   static_cast<std::uint16_t>((ms >> 16) & 0xFF));
+      !r)
     return r;
   ++generation_;
   return {};
@@ -149,8 +153,8 @@ Result<std::vector<std::uint16_t>> WasatchSpectrometer::read_frame() {
   const std::size_t px = eeprom_.active_pixels;
   // get_line's timeout, over the longer of this and the previous integration (a frame may have
   // started under the old one).
-  const auto timeout =
-      wasatch_frame_timeout(std::chrono::duration_cast<UsbTimeout>(std::max(integration_, previous_integration_)), series_xs_);
+  const auto timeout = wasatch_frame_timeout(
+      std::chrono::duration_cast<UsbTimeout>(std::max(integration_, previous_integration_)), series_xs_);
   std::vector<std::uint8_t> frame;
   auto read_part = [&](std::uint8_t ep, std::size_t bytes) -> Result<void> {
     const std::size_t mps = std::max<std::size_t>(1, usb_->max_packet_size(ep));
@@ -167,8 +171,8 @@ Result<std::vector<std::uint16_t>> WasatchSpectrometer::read_frame() {
     if (auto r = read_part(0x82, px * 2); !r) return tl::unexpected(r.error());
   }
   if (frame.size() != px * 2)
-    return fail(Errc::device, identity_.model + " frame has " + std::to_string(frame.size()) + " bytes, the EEPROM says " +
-                                  std::to_string(px) + " pixels");
+    return fail(Errc::device, identity_.model + " frame has " + std::to_string(frame.size()) +
+                                  " bytes, the EEPROM says " + std::to_string(px) + " pixels");
   std::vector<std::uint16_t> v(px);
   for (std::size_t i = 0; i < px; ++i) v[i] = static_cast<std::uint16_t>(frame[2 * i] | (frame[2 * i + 1] << 8));
   return v;
@@ -192,9 +196,9 @@ Result<SpectrumFrame> WasatchSpectrometer::acquire(const AcquireOptions&, std::s
       // Drain what is left of a bad frame so the next read starts aligned.
       std::vector<std::uint8_t> junk(4096);
       for (std::uint8_t ep : {std::uint8_t{0x82}, std::uint8_t{0x86}})
-        while (usb_->bulk_in(ep, junk, UsbTimeout(2))) {
-        }
-      if (++errors >= 3) return fail(Errc::device, identity_.model + ": 3 read errors in one acquisition: " + f.error().message);
+        while (usb_->bulk_in(ep, junk, UsbTimeout(2))) {}
+      if (++errors >= 3)
+        return fail(Errc::device, identity_.model + ": 3 read errors in one acquisition: " + f.error().message);
       continue;
     }
     if (good >= 0) {
@@ -207,7 +211,8 @@ Result<SpectrumFrame> WasatchSpectrometer::acquire(const AcquireOptions&, std::s
   previous_integration_ = integration_;
   for (auto& c : outf.counts) c /= averaging_;
   outf.averaged = averaging_;
-  outf.saturated_pixels = static_cast<std::size_t>(std::count_if(outf.raw.begin(), outf.raw.end(), [](std::uint16_t v) { return v >= 0xFFFE; }));
+  outf.saturated_pixels = static_cast<std::size_t>(
+      std::count_if(outf.raw.begin(), outf.raw.end(), [](std::uint16_t v) { return v >= 0xFFFE; }));
   if (averaging_ > 1) outf.processing.push_back("average(" + std::to_string(averaging_) + ")");
   outf.timestamp_utc = spectra::utc_now_iso8601();
   return outf;

@@ -56,15 +56,18 @@ class WasatchSpectrometer final : public Spectrometer {
   // Vendor transfers (the laser uses them too): out() with the model's default data stage,
   // out_with_buffer() with the 8-byte buffer some commands always take.
   Result<void> out(std::uint8_t request, std::uint16_t value = 0, std::uint16_t index = 0);
-  Result<void> out_with_buffer(std::uint8_t request, std::uint16_t value, std::uint16_t index = 0, std::uint8_t byte0 = 0);
-  Result<std::vector<std::uint8_t>> in(std::uint8_t request, std::uint16_t value, std::uint16_t index, std::size_t length);
+  Result<void> out_with_buffer(std::uint8_t request, std::uint16_t value, std::uint16_t index = 0,
+                               std::uint8_t byte0 = 0);
+  Result<std::vector<std::uint8_t>> in(std::uint8_t request, std::uint16_t value, std::uint16_t index,
+                                       std::size_t length);
   [[nodiscard]] const WasatchEeprom& eeprom() const { return eeprom_; }
   [[nodiscard]] const WasatchModel& model() const { return model_; }
   [[nodiscard]] bool series_xs() const { return series_xs_; }
   [[nodiscard]] const WasatchPages& eeprom_pages() const { return eeprom_pages_; }
 
  private:
-  Result<void> send(std::uint8_t request, std::uint16_t value, std::uint16_t index, std::span<const std::uint8_t> payload);
+  Result<void> send(std::uint8_t request, std::uint16_t value, std::uint16_t index,
+                    std::span<const std::uint8_t> payload);
   Result<void> restore_known_state();
   Result<std::vector<std::uint16_t>> read_frame();
   Result<void> apply_integration();

@@ -81,22 +81,31 @@ TEST(LaserSimDevice, RegisterRules) {
   EXPECT_EQ(r.dev.read_input(0, 16, out), modbus_exception::illegal_address);
   ASSERT_EQ(r.dev.read_input(9, 1, out), 0);
   EXPECT_EQ(out[0], 1);  // MAP_VERSION
-  EXPECT_EQ(r.dev.write_registers(1, std::vector<std::uint16_t>{0x000B}, true, r.clock.now()), modbus_exception::illegal_value);
-  EXPECT_EQ(r.dev.write_registers(2, std::vector<std::uint16_t>{0xFA68}, false, r.clock.now()), modbus_exception::illegal_value);
+  EXPECT_EQ(r.dev.write_registers(1, std::vector<std::uint16_t>{0x000B}, true, r.clock.now()),
+            modbus_exception::illegal_value);
+  EXPECT_EQ(r.dev.write_registers(2, std::vector<std::uint16_t>{0xFA68}, false, r.clock.now()),
+            modbus_exception::illegal_value);
   EXPECT_EQ(r.dev.write_registers(1, std::vector<std::uint16_t>{0x000B, 0xFA68}, false, r.clock.now()), 0);
-  EXPECT_EQ(r.dev.write_registers(1, std::vector<std::uint16_t>{0x0000, 0x1000}, false, r.clock.now()), modbus_exception::illegal_value);
-  EXPECT_EQ(r.dev.write_registers(4, std::vector<std::uint16_t>{0}, true, r.clock.now()), modbus_exception::illegal_value);
-  EXPECT_EQ(r.dev.write_registers(0, std::vector<std::uint16_t>{5001}, true, r.clock.now()), modbus_exception::illegal_value);
+  EXPECT_EQ(r.dev.write_registers(1, std::vector<std::uint16_t>{0x0000, 0x1000}, false, r.clock.now()),
+            modbus_exception::illegal_value);
+  EXPECT_EQ(r.dev.write_registers(4, std::vector<std::uint16_t>{0}, true, r.clock.now()),
+            modbus_exception::illegal_value);
+  EXPECT_EQ(r.dev.write_registers(0, std::vector<std::uint16_t>{5001}, true, r.clock.now()),
+            modbus_exception::illegal_value);
   EXPECT_EQ(r.dev.write_coil(7, true, r.clock.now()), modbus_exception::illegal_address);
   r.emit();
-  EXPECT_EQ(r.dev.write_registers(4, std::vector<std::uint16_t>{3000}, true, r.clock.now()), modbus_exception::illegal_value);
+  EXPECT_EQ(r.dev.write_registers(4, std::vector<std::uint16_t>{3000}, true, r.clock.now()),
+            modbus_exception::illegal_value);
 }
 
 TEST(LaserSimDevice, TuningTakesTime) {
   Rig r;
   const std::uint32_t pm = 795000;
-  ASSERT_EQ(r.dev.write_registers(1, std::vector<std::uint16_t>{static_cast<std::uint16_t>(pm >> 16), static_cast<std::uint16_t>(pm & 0xFFFF)},
-                                  false, r.clock.now()), 0);
+  ASSERT_EQ(
+      r.dev.write_registers(
+          1, std::vector<std::uint16_t>{static_cast<std::uint16_t>(pm >> 16), static_cast<std::uint16_t>(pm & 0xFFFF)},
+          false, r.clock.now()),
+      0);
   r.run(500ms);
   EXPECT_NEAR(r.dev.actual_wavelength_nm(), 790.0, 0.1);  // 10 nm/s
   r.run(1s);

@@ -51,7 +51,8 @@ struct Rig {
       t.port = server.port();
       c = make_modbus_tcp_client(t);
     }
-    laser = std::make_unique<ModbusLaser>(std::move(c), *find_profile("ramanbench-laser", ""), SteadyClock::instance(), o);
+    laser =
+        std::make_unique<ModbusLaser>(std::move(c), *find_profile("ramanbench-laser", ""), SteadyClock::instance(), o);
   }
   void emit() {
     ASSERT_TRUE(laser->connect());

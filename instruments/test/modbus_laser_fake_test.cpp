@@ -17,12 +17,15 @@ struct Rig {
     link->transport = t;
     ModbusLaserOptions o;
     o.name = "sim:test";
-    laser = std::make_unique<ModbusLaser>(make_fake_modbus_client(link), *find_profile("ramanbench-laser", ""), clock, o);
+    laser =
+        std::make_unique<ModbusLaser>(make_fake_modbus_client(link), *find_profile("ramanbench-laser", ""), clock, o);
   }
   ManualClock clock;
   std::shared_ptr<FakeLaserLink> link = std::make_shared<FakeLaserLink>(clock, LaserSimConfig{});
   std::unique_ptr<ModbusLaser> laser;
-  int count(const std::string& entry) { return static_cast<int>(std::count(link->log.begin(), link->log.end(), entry)); }
+  int count(const std::string& entry) {
+    return static_cast<int>(std::count(link->log.begin(), link->log.end(), entry));
+  }
   void emit() {
     ASSERT_TRUE(laser->connect());
     ASSERT_TRUE(laser->set_power_mw(100.0));

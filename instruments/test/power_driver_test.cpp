@@ -28,7 +28,8 @@ struct Rig {
   std::unique_ptr<PowerMeter> meter;
 
   explicit Rig(SimPowerMeterOptions o = {}, PowerMeterProfile profile = PowerMeterProfile::optical) {
-    sensor = std::make_shared<SimPowerSensor>(o, [this] { return laser; }, sim_clock_over(clock));
+    sensor = std::make_shared<SimPowerSensor>(
+        o, [this] { return laser; }, sim_clock_over(clock));
     PwrSenOptions p;
     p.uri = "sim:power-meter";
     p.clock = clock;
@@ -320,7 +321,12 @@ TEST(PwrSenDriver, RepliesPaddedWithFfOrSpacesOpenAndRead) {
     SimPowerMeterOptions o;
     o.coupling = 0.5;
     o.pad_byte = pad;
-    auto sensor = std::make_shared<SimPowerSensor>(o, [] { return LaserIllumination{true, 40, 785}; }, sim_clock_over(clock));
+    auto sensor = std::make_shared<SimPowerSensor>(
+        o,
+        [] {
+          return LaserIllumination{true, 40, 785};
+        },
+        sim_clock_over(clock));
     PwrSenOptions p;
     p.uri = "hid://20ce:0011";
     p.clock = clock;

@@ -91,7 +91,8 @@ TEST(PwrSenCodec, GarbageRepliesAreRejectedNamingTheByte) {
 }
 
 TEST(PwrSenCodec, StrictDecimalGrammar) {
-  for (const char* ok : {"0", "-0", "+1", "12.5", "-0.001", "00012"}) EXPECT_TRUE(pwrsen::parse_strict_decimal(ok)) << ok;
+  for (const char* ok : {"0", "-0", "+1", "12.5", "-0.001", "00012"})
+    EXPECT_TRUE(pwrsen::parse_strict_decimal(ok)) << ok;
   for (const char* bad : {"", "-", "1.", ".5", "1.2.3", "1e5", "inf", "nan", " 1", "1 ", "0x10", "1,5"})
     EXPECT_FALSE(pwrsen::parse_strict_decimal(bad)) << bad;
   EXPECT_DOUBLE_EQ(*pwrsen::parse_strict_decimal("+12.75"), 12.75);
@@ -151,7 +152,8 @@ TEST(PwrSenCodec, TextReplies) {
 TEST(PwrSenCodec, CalibrationWordProfiles) {
   EXPECT_EQ(*pwrsen::calibration_word_for_wavelength(PowerMeterProfile::optical, 785.0), 785);
   EXPECT_EQ(*pwrsen::calibration_word_for_wavelength(PowerMeterProfile::optical, 532.4), 532);
-  EXPECT_EQ(pwrsen::calibration_word_for_wavelength(PowerMeterProfile::optical, 150).error().code, Errc::invalid_argument);
+  EXPECT_EQ(pwrsen::calibration_word_for_wavelength(PowerMeterProfile::optical, 150).error().code,
+            Errc::invalid_argument);
   EXPECT_EQ(pwrsen::calibration_word_for_wavelength(PowerMeterProfile::rf, 785).error().code, Errc::unsupported);
   EXPECT_EQ(*pwrsen::calibration_word_for_frequency(PowerMeterProfile::rf, 3000), 3000);
   EXPECT_EQ(pwrsen::calibration_word_for_frequency(PowerMeterProfile::rf, 6001).error().code, Errc::invalid_argument);

@@ -28,7 +28,10 @@ struct Bench {
     o.offset_mw = 0.4;
     o.noise_mw = 0.05;
     sensor = std::make_shared<SimPowerSensor>(
-        o, [this] { return LaserIllumination{emitting, std::max(0.0, 0.93 * setpoint_mw - 4.0), 785.0}; },
+        o,
+        [this] {
+          return LaserIllumination{emitting, std::max(0.0, 0.93 * setpoint_mw - 4.0), 785.0};
+        },
         sim_clock_over(clock));
     PwrSenOptions p;
     p.uri = "sim:power-meter";

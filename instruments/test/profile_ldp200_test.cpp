@@ -31,8 +31,12 @@ class BankClient final : public ModbusClient {
     for (int i = 0; i < count; ++i) v.push_back(bank_->coils[addr + i]);
     return v;
   }
-  ModbusResult<std::vector<std::uint16_t>> read_holding(int addr, int count) override { return read(bank_->hr, addr, count); }
-  ModbusResult<std::vector<std::uint16_t>> read_input(int addr, int count) override { return read(bank_->ir, addr, count); }
+  ModbusResult<std::vector<std::uint16_t>> read_holding(int addr, int count) override {
+    return read(bank_->hr, addr, count);
+  }
+  ModbusResult<std::vector<std::uint16_t>> read_input(int addr, int count) override {
+    return read(bank_->ir, addr, count);
+  }
   ModbusResult<void> write_coil(int addr, bool value) override {
     bank_->coils[addr] = value;
     return {};

@@ -86,8 +86,10 @@ TEST(Profile, OverlappingRegisters) {
   EXPECT_NE(p.error().message.find("overlaps"), std::string::npos) << p.error().message;
   EXPECT_NE(p.error().message.find("ov.toml:"), std::string::npos);
   // Distinct bits of one register are fine; the same bit twice is not.
-  EXPECT_TRUE(parse_profile(k_minimal + "[signal.interlock_closed]\nfc=4\naddr=6\nbit=0\n[signal.tec_stable]\nfc=4\naddr=6\nbit=3\n", "b"));
-  EXPECT_FALSE(parse_profile(k_minimal + "[signal.interlock_closed]\nfc=4\naddr=6\nbit=0\n[signal.tec_stable]\nfc=4\naddr=6\nbit=0\n", "b"));
+  EXPECT_TRUE(parse_profile(
+      k_minimal + "[signal.interlock_closed]\nfc=4\naddr=6\nbit=0\n[signal.tec_stable]\nfc=4\naddr=6\nbit=3\n", "b"));
+  EXPECT_FALSE(parse_profile(
+      k_minimal + "[signal.interlock_closed]\nfc=4\naddr=6\nbit=0\n[signal.tec_stable]\nfc=4\naddr=6\nbit=0\n", "b"));
 }
 
 TEST(Profile, ImpossibleScalesAndTypes) {
@@ -100,8 +102,10 @@ TEST(Profile, ImpossibleScalesAndTypes) {
       EXPECT_NE(p.error().message.find("scale"), std::string::npos) << p.error().message;
     }
   }
-  EXPECT_FALSE(parse_profile(k_minimal + "[signal.wavelength_setpoint]\nfc = 6\naddr = 1\ntype = \"u32\"\n", "t"));  // 32 bit by FC06
+  EXPECT_FALSE(parse_profile(k_minimal + "[signal.wavelength_setpoint]\nfc = 6\naddr = 1\ntype = \"u32\"\n",
+                             "t"));  // 32 bit by FC06
   EXPECT_FALSE(parse_profile(k_minimal + "[signal.tec_temp]\nfc = 9\naddr = 1\n", "t"));
   EXPECT_FALSE(parse_profile(k_minimal + "[signal.tec_temp]\nfc = 4\naddr = 70000\n", "t"));
-  EXPECT_FALSE(parse_profile("[device]\nname = \"x\"\n[signal.state]\nfc = 4\naddr = 0\nenum = { 0 = \"OFF\" }\n", "req"));
+  EXPECT_FALSE(
+      parse_profile("[device]\nname = \"x\"\n[signal.state]\nfc = 4\naddr = 0\nenum = { 0 = \"OFF\" }\n", "req"));
 }

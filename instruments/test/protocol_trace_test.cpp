@@ -66,7 +66,8 @@ void replay_against_sim(UsbTransport& t, const std::string& name) {
     ASSERT_TRUE(got) << at << ": " << got.error().message;
     if (r.kind == TraceKind::ctrl_in || r.kind == TraceKind::bulk_in) {
       buf.resize(*got);
-      EXPECT_TRUE(r.data.matches(buf)) << at << ": the simulator answered data=" << format_trace_bytes(TraceBytes::exact(buf))
+      EXPECT_TRUE(r.data.matches(buf)) << at
+                                       << ": the simulator answered data=" << format_trace_bytes(TraceBytes::exact(buf))
                                        << ", the trace has data=" << format_trace_bytes(r.data);
     }
   }
@@ -126,14 +127,16 @@ TEST(ProtocolTrace, WasatchSimulatorAnswersTheReferenceBytes) {
 }
 
 TEST(ProtocolTrace, OceanDriversSendTheReferenceBytes) {
-  for (auto [name, pid, serial, eps] :
-       {std::tuple{"ocean_usb2000plus_session.trace", 0x101E, "USB2+F0001", std::vector<std::uint8_t>{0x01, 0x81, 0x82}},
-        std::tuple{"ocean_usb4000_session.trace", 0x1022, "USB4C0001", std::vector<std::uint8_t>{0x01, 0x81, 0x82, 0x86}}}) {
+  for (auto [name, pid, serial, eps] : {std::tuple{"ocean_usb2000plus_session.trace", 0x101E, "USB2+F0001",
+                                                   std::vector<std::uint8_t>{0x01, 0x81, 0x82}},
+                                        std::tuple{"ocean_usb4000_session.trace", 0x1022, "USB4C0001",
+                                                   std::vector<std::uint8_t>{0x01, 0x81, 0x82, 0x86}}}) {
     auto state = load(name);
     OceanOpenOptions o;
     o.init_wait = 0ms;
     o.drain_timeout = 0ms;
-    auto s = open_ocean_spectrometer(replay_opener(state, usb_description(0x2457, static_cast<std::uint16_t>(pid), eps)), o);
+    auto s =
+        open_ocean_spectrometer(replay_opener(state, usb_description(0x2457, static_cast<std::uint16_t>(pid), eps)), o);
     ASSERT_TRUE(s) << name << ": " << s.error().what() << (state->mismatch() ? "\n" + *state->mismatch() : "");
     EXPECT_EQ((*s)->identity().serial, serial);
     EXPECT_EQ((*s)->saturation_counts().value_or(0), 62000);
@@ -145,12 +148,14 @@ TEST(ProtocolTrace, OceanDriversSendTheReferenceBytes) {
 }
 
 TEST(ProtocolTrace, OceanSimulatorsAnswerTheReferenceBytes) {
-  for (auto [name, variant, serial] : {std::tuple{"ocean_usb2000plus_session.trace", &sim_ocean::usb2000plus(), "USB2+F0001"},
-                                       std::tuple{"ocean_usb4000_session.trace", &sim_ocean::usb4000(), "USB4C0001"}}) {
+  for (auto [name, variant, serial] :
+       {std::tuple{"ocean_usb2000plus_session.trace", &sim_ocean::usb2000plus(), "USB2+F0001"},
+        std::tuple{"ocean_usb4000_session.trace", &sim_ocean::usb4000(), "USB4C0001"}}) {
     SimScene scene;
     scene.sample = *find_sample("polystyrene");
     scene.laser = [] { return LaserIllumination{true, 100, 785}; };
-    auto dev = std::make_shared<SimOceanDevice>(sim_ocean::make_unit(*variant, serial), scene, std::make_shared<ManualSimClock>());
+    auto dev = std::make_shared<SimOceanDevice>(sim_ocean::make_unit(*variant, serial), scene,
+                                                std::make_shared<ManualSimClock>());
     auto t = make_sim_transport(dev);
     replay_against_sim(*t, name);
   }
@@ -179,7 +184,12 @@ TEST(ProtocolTrace, PwrSenSimulatorAnswersTheReferenceBytes) {
   SimPowerMeterOptions o;
   o.coupling = std::pow(10.0, -1.225) / 100.0;
   auto clock = std::make_shared<ManualClock>();
-  auto sensor = std::make_shared<SimPowerSensor>(o, [] { return LaserIllumination{true, 100, 785}; }, sim_clock_over(clock));
+  auto sensor = std::make_shared<SimPowerSensor>(
+      o,
+      [] {
+        return LaserIllumination{true, 100, 785};
+      },
+      sim_clock_over(clock));
   auto t = make_sim_hid_transport(sensor);
   auto records = read_trace_file(trace_path("pwrsen_session.trace"));
   ASSERT_TRUE(records) << records.error().message;
@@ -197,7 +207,8 @@ TEST(ProtocolTrace, PwrSenSimulatorAnswersTheReferenceBytes) {
     }
     ASSERT_TRUE(got) << at << ": " << got.error().message;
     buf.resize(*got);
-    EXPECT_TRUE(r.data.matches(buf)) << at << ": the sensor answered data=" << format_trace_bytes(TraceBytes::exact(buf));
+    EXPECT_TRUE(r.data.matches(buf)) << at
+                                     << ": the sensor answered data=" << format_trace_bytes(TraceBytes::exact(buf));
   }
 }
 

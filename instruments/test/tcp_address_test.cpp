@@ -78,7 +78,8 @@ TEST(TcpAddress, ListenerReportsTheBoundAddressAndKernelPort) {
   // Nothing listens there any more: the error names the address tried and why.
   auto refused = connect_tcp_socket(l->bound.host_text(), l->bound.port(), std::chrono::milliseconds(1000));
   ASSERT_FALSE(refused);
-  EXPECT_NE(refused.error().message.find(l->bound.text() + ": Connection refused"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find(l->bound.text() + ": Connection refused"), std::string::npos)
+      << refused.error().message;
 }
 
 // The simulated laser served on IPv6 loopback, read by the Modbus client through names.

@@ -74,8 +74,10 @@ TEST(Discovery, KnownTableAndUdevRules) {
   EXPECT_NE(find_known_usb_spectrometer(0x24aa, 0x4000), nullptr);
   EXPECT_EQ(find_known_usb_spectrometer(0x2457, 0x0001), nullptr);
   const auto rules = udev_rules_text();
-  EXPECT_NE(rules.find("SUBSYSTEM==\"usb\", ENV{DEVTYPE}==\"usb_device\", ATTR{idVendor}==\"24aa\", ATTR{idProduct}==\"1000\""),
-            std::string::npos);
+  EXPECT_NE(
+      rules.find(
+          "SUBSYSTEM==\"usb\", ENV{DEVTYPE}==\"usb_device\", ATTR{idVendor}==\"24aa\", ATTR{idProduct}==\"1000\""),
+      std::string::npos);
   EXPECT_NE(rules.find("TAG+=\"uaccess\", GROUP=\"plugdev\", MODE=\"0660\""), std::string::npos);
   EXPECT_EQ(rules.find("usb_device\""), rules.find("usb_device\""));
 }
@@ -85,7 +87,8 @@ TEST(Discovery, CheckedInUdevRulesAreGeneratedFromTheModelTable) {
   ASSERT_TRUE(in) << "assets/udev/60-ramanbench.rules missing";
   std::stringstream ss;
   ss << in.rdbuf();
-  EXPECT_EQ(ss.str(), udev_rules_text()) << "regenerate with: ramanbench devices --udev-rules > assets/udev/60-ramanbench.rules";
+  EXPECT_EQ(ss.str(), udev_rules_text())
+      << "regenerate with: ramanbench devices --udev-rules > assets/udev/60-ramanbench.rules";
 }
 
 TEST(Discovery, ConfiguredInstrumentsAndSerialPorts) {

@@ -74,7 +74,7 @@ namespace {
 inline __attribute__((always_inline)) Avx512Vec::reg Avx512Vec::exp(reg x) {
   const reg xc = _mm512_maskz_min_pd(all, _mm512_maskz_max_pd(all, x, _mm512_set1_pd(-800.0)), _mm512_set1_pd(800.0));
   const reg k = _mm512_maskz_roundscale_pd(all, _mm512_mul_pd(xc, _mm512_set1_pd(1.4426950408889634)),
-                                     _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+                                           _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
   reg r = _mm512_fnmadd_pd(k, _mm512_set1_pd(0.6931471805599453), xc);
   r = _mm512_fnmadd_pd(k, _mm512_set1_pd(2.3190468138462996e-17), r);
   return _mm512_maskz_scalef_pd(all, exp_reduced<Avx512Vec>(r), k);

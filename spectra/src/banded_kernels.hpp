@@ -36,13 +36,12 @@ struct InteriorPenalty {
 // writes the block's solution once the separators are known (see banded_lanes_impl.hpp).
 struct PartitionKernels {
   std::size_t lanes = 0;
-  void (*interior_forward)(const double* w, const double* y, InteriorPenalty pen, std::size_t rows,
-                           double* l1, double* invd, double* f, double* fl0, double* fl1) = nullptr;
-  void (*interior_tips)(const double* l1, const double* invd, const double* f, const double* fl0,
-                        const double* fl1, InteriorPenalty pen, std::size_t rows, double* tips) = nullptr;
-  void (*interior_solve)(const double* l1, const double* invd, const double* f, const double* fl0,
-                         const double* fl1, InteriorPenalty pen, const double* coef, std::size_t rows,
-                         double* z) = nullptr;
+  void (*interior_forward)(const double* w, const double* y, InteriorPenalty pen, std::size_t rows, double* l1,
+                           double* invd, double* f, double* fl0, double* fl1) = nullptr;
+  void (*interior_tips)(const double* l1, const double* invd, const double* f, const double* fl0, const double* fl1,
+                        InteriorPenalty pen, std::size_t rows, double* tips) = nullptr;
+  void (*interior_solve)(const double* l1, const double* invd, const double* f, const double* fl0, const double* fl1,
+                         InteriorPenalty pen, const double* coef, std::size_t rows, double* z) = nullptr;
 };
 
 struct LaneKernels {
@@ -52,16 +51,16 @@ struct LaneKernels {
 
   // Batch: every lane is its own system of `rows` rows, rhs = w * y. Forward pass factors
   // and substitutes; the backward pass writes z. `fwd` may alias `z`.
-  void (*batch_forward)(const double* w, const double* y, PenaltyRows pen, std::size_t rows,
-                        double* l1, double* invd, double* fwd) = nullptr;
-  void (*batch_backward)(const double* l1, const double* invd, const double* fwd, const double* sub2,
-                         std::size_t rows, double* z) = nullptr;
+  void (*batch_forward)(const double* w, const double* y, PenaltyRows pen, std::size_t rows, double* l1, double* invd,
+                        double* fwd) = nullptr;
+  void (*batch_backward)(const double* l1, const double* invd, const double* fwd, const double* sub2, std::size_t rows,
+                         double* z) = nullptr;
 
   // Batch, LAPACK order: LAPACK's Cholesky factor bit for bit in every lane (no FMA), then
   // accurate triangular solves, as lapack_penta_smooth in banded_lapack.cpp. Scratch c0, c1,
   // c2 hold the factor; `z` receives the solution.
-  void (*batch_lapack)(const double* w, const double* y, PenaltyRows pen, std::size_t rows, double* c0,
-                       double* c1, double* c2, double* z) = nullptr;
+  void (*batch_lapack)(const double* w, const double* y, PenaltyRows pen, std::size_t rows, double* c0, double* c1,
+                       double* c2, double* z) = nullptr;
 
   // Partitioned solver. (A second, wider interleave for long inputs measured slower on
   // AVX-512: the extra chains do not pay for the register spills and the larger reduced system.)
@@ -70,8 +69,8 @@ struct LaneKernels {
   // Weight updates over `rows` x `lanes` interleaved arrays (lanes a multiple of width), with
   // per-lane parameters and per-lane sums written to the output arrays (length lanes).
   // r = y - z throughout.
-  void (*neg_stats)(const double* y, const double* z, std::size_t rows, std::size_t lanes,
-                    double* count, double* sum_neg, double* sum_all) = nullptr;
+  void (*neg_stats)(const double* y, const double* z, std::size_t rows, std::size_t lanes, double* count,
+                    double* sum_neg, double* sum_all) = nullptr;
   // One pass for count, sum of (r - shift) and sum of (r - shift)^2 over r < 0, and the sum of
   // all r: mean and variance follow without a second pass; a shift near the mean (the last
   // iteration's) keeps the variance free of cancellation.
@@ -79,16 +78,15 @@ struct LaneKernels {
                       double* count, double* sum_dev, double* sum_sq, double* sum_all) = nullptr;
   // New weights go to w_new (may alias w_old), with per-lane sums of (new - old)^2, old^2.
   // asls: w = p where y > z else 1 - p.
-  void (*weights_asls)(const double* y, const double* z, const double* w_old, double* w_new,
-                       std::size_t rows, std::size_t lanes, double p, double* diff_sq, double* old_sq) = nullptr;
+  void (*weights_asls)(const double* y, const double* z, const double* w_old, double* w_new, std::size_t rows,
+                       std::size_t lanes, double p, double* diff_sq, double* old_sq) = nullptr;
   // logistic: w = 1 / (1 + exp(scale * (r - offset))) (arpls, aspls).
-  void (*weights_logistic)(const double* y, const double* z, const double* w_old, double* w_new,
-                           std::size_t rows, std::size_t lanes, const double* offset, const double* scale,
-                           double* diff_sq, double* old_sq) = nullptr;
+  void (*weights_logistic)(const double* y, const double* z, const double* w_old, double* w_new, std::size_t rows,
+                           std::size_t lanes, const double* offset, const double* scale, double* diff_sq,
+                           double* old_sq) = nullptr;
   // airpls: w = exp(-scale * r) where r < 0, else 0.
-  void (*weights_airpls)(const double* y, const double* z, const double* w_old, double* w_new,
-                         std::size_t rows, std::size_t lanes, const double* scale, double* diff_sq,
-                         double* old_sq) = nullptr;
+  void (*weights_airpls)(const double* y, const double* z, const double* w_old, double* w_new, std::size_t rows,
+                         std::size_t lanes, const double* scale, double* diff_sq, double* old_sq) = nullptr;
 };
 
 const LaneKernels& scalar_kernels();

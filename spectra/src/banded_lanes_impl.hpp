@@ -16,8 +16,8 @@ namespace {
 // sub2[r] * invd[r-2]. Starting from invd[-1] = invd[-2] = 0 and l1[-1] = 0 needs no special
 // first rows. The chain per row is d -> 1/d -> l1 -> d, everything else hangs off it.
 template <class V, int G>
-void batch_forward(const double* w, const double* y, PenaltyRows pen, std::size_t rows, double* l1o,
-                   double* invdo, double* fo) {
+void batch_forward(const double* w, const double* y, PenaltyRows pen, std::size_t rows, double* l1o, double* invdo,
+                   double* fo) {
   using R = typename V::reg;
   constexpr std::size_t W = V::width;
   constexpr std::size_t L = W * G;
@@ -55,8 +55,8 @@ void batch_forward(const double* w, const double* y, PenaltyRows pen, std::size_
 
 // x[r] = invd[r] * (f[r] - sub2[r+2] * x[r+2]) - l1[r+1] * x[r+1]  (l2[r+2] = sub2[r+2] * invd[r]).
 template <class V, int G>
-void batch_backward(const double* l1i, const double* invdi, const double* fi, const double* sub2,
-                    std::size_t rows, double* z) {
+void batch_backward(const double* l1i, const double* invdi, const double* fi, const double* sub2, std::size_t rows,
+                    double* z) {
   using R = typename V::reg;
   constexpr std::size_t W = V::width;
   constexpr std::size_t L = W * G;
@@ -81,8 +81,8 @@ void batch_backward(const double* l1i, const double* invdi, const double* fi, co
 // Partitioned solver, interior forward pass. Besides the rhs it substitutes the two coupling
 // columns to the separator above the block: A[I0][s0] = sub2, A[I0][s1] = sub1, A[I1][s1] = sub2.
 template <class V, int G>
-void interior_forward(const double* w, const double* y, InteriorPenalty pen, std::size_t rows,
-                      double* l1o, double* invdo, double* fo, double* fl0o, double* fl1o) {
+void interior_forward(const double* w, const double* y, InteriorPenalty pen, std::size_t rows, double* l1o,
+                      double* invdo, double* fo, double* fl0o, double* fl1o) {
   using R = typename V::reg;
   constexpr std::size_t W = V::width;
   constexpr std::size_t L = W * G;

@@ -49,7 +49,8 @@ bool factor_solve(double* const* col, int kd, std::size_t n, const double* w, co
     if (z[j] == 0) continue;
     z[j] /= diag[j];
     const double t = z[j];
-    for (int k = 1; k <= kd && j + static_cast<std::size_t>(k) < n; ++k) z[j + static_cast<std::size_t>(k)] -= t * col[k][j];
+    for (int k = 1; k <= kd && j + static_cast<std::size_t>(k) < n; ++k)
+      z[j + static_cast<std::size_t>(k)] -= t * col[k][j];
   }
   for (std::size_t j = n; j-- > 0;) {
     double t = z[j];

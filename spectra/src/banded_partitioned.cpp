@@ -17,8 +17,8 @@ const PartitionKernels* PartitionedPenta::choose(std::size_t n, const LaneKernel
   return feasible(n, kernels.partition.lanes) ? &kernels.partition : nullptr;
 }
 
-PartitionedPenta::PartitionedPenta(std::size_t n, double lam, const LaneKernels& kernels,
-                                   const PartitionKernels& part, std::span<double> scratch)
+PartitionedPenta::PartitionedPenta(std::size_t n, double lam, const LaneKernels& kernels, const PartitionKernels& part,
+                                   std::span<double> scratch)
     : kernels_(&kernels),
       part_(&part),
       n_(n),
@@ -75,8 +75,8 @@ void PartitionedPenta::assemble_reduced(const double* w, const double* y) {
   auto tip = [&](std::size_t k, std::size_t p) { return tips_[k * K + p]; };
   for (std::size_t p = 0; p < K; ++p) {
     const std::size_t s = 2 * p, nx = 2 * p + 2, gr = p * rows_;
-    const double ga = tip(0, p), gb = tip(1, p), zl0a = tip(2, p), zl0b = tip(3, p), zl1a = tip(4, p),
-                 zl1b = tip(5, p), zr0a = tip(6, p), zr0b = tip(7, p), zr1a = tip(8, p), zr1b = tip(9, p);
+    const double ga = tip(0, p), gb = tip(1, p), zl0a = tip(2, p), zl0b = tip(3, p), zl1a = tip(4, p), zl1b = tip(5, p),
+                 zr0a = tip(6, p), zr0b = tip(7, p), zr1a = tip(8, p), zr1b = tip(9, p);
     const double gy = tip(10, p), gz = tip(11, p), zr0y = tip(12, p), zr0z = tip(13, p), zr1z = tip(14, p);
     // Own separator: rows p*m, p*m+1 of A (global entries: block 0 holds the first rows).
     const double w0 = w[p], w1 = w[K + p];
@@ -111,8 +111,7 @@ bool PartitionedPenta::solve(const double* w, const double* y, double* z) {
   const std::size_t K = lanes_;
   const std::size_t q = rows_ - 2;
   const PartitionKernels& k = *part_;
-  k.interior_forward(w + 2 * K, y + 2 * K, interior_, q, l1_, invd_, f_, fl0_,
-                     fl1_);
+  k.interior_forward(w + 2 * K, y + 2 * K, interior_, q, l1_, invd_, f_, fl0_, fl1_);
   k.interior_tips(l1_, invd_, f_, fl0_, fl1_, interior_, q, tips_.data());
   assemble_reduced(w, y);
   if (!factor_solve_bw3(reduced_, rhs_)) return false;

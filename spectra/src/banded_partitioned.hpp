@@ -31,7 +31,9 @@ class PartitionedPenta {
   // allocation (glibc then keeps reusing it instead of faulting fresh pages in every call).
   PartitionedPenta(std::size_t n, double lam, const LaneKernels& kernels, const PartitionKernels& part,
                    std::span<double> scratch = {});
-  static std::size_t scratch_size(std::size_t n, std::size_t lanes) { return 5 * padded(((n - 2) / lanes - 2) * lanes); }
+  static std::size_t scratch_size(std::size_t n, std::size_t lanes) {
+    return 5 * padded(((n - 2) / lanes - 2) * lanes);
+  }
   // Move-only: the array pointers point into the scratch, which a move leaves in place.
   PartitionedPenta(PartitionedPenta&&) = default;
   PartitionedPenta& operator=(PartitionedPenta&&) = default;
@@ -62,7 +64,7 @@ class PartitionedPenta {
   std::size_t tail_;   // n - K * m trailing rows, >= 2 (they hold the last two, special rows)
   InteriorPenalty interior_;
   SecondDifferencePenalty penalty_;  // separator and tail entries
-  std::vector<double> arena_;  // owned scratch when none was given
+  std::vector<double> arena_;        // owned scratch when none was given
   double *l1_, *invd_, *f_, *fl0_, *fl1_;
   SymBanded reduced_;  // separators (2 per block) then tail, bandwidth 3
   std::vector<double> rhs_, coef_;

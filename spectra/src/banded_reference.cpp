@@ -23,7 +23,8 @@ SymBanded difference_penalty(std::size_t n, int diff_order, double lam) {
   for (std::size_t k = 0; k + static_cast<std::size_t>(d) < n; ++k) {
     for (int a = 0; a <= d; ++a) {
       for (int b = 0; b <= a; ++b) {
-        p.band(a - b)[k + static_cast<std::size_t>(a)] += c[static_cast<std::size_t>(a)] * c[static_cast<std::size_t>(b)];
+        p.band(a - b)[k + static_cast<std::size_t>(a)] +=
+            c[static_cast<std::size_t>(a)] * c[static_cast<std::size_t>(b)];
       }
     }
   }
@@ -43,8 +44,8 @@ bool factor_solve_bw3(SymBanded& a, std::span<double> b) {
   double* a3 = a.band(3);
   // Rolling state: pivots of the last three rows, multipliers of the last two rows, and the
   // forward-substituted right-hand side of the last three rows.
-  double d1 = 1, d2 = 1, d3 = 1;       // D[i-1], D[i-2], D[i-3] (1: harmless before row 0)
-  double m12 = 0, m13 = 0, m23 = 0;     // L[i-1][i-2], L[i-1][i-3], L[i-2][i-3]
+  double d1 = 1, d2 = 1, d3 = 1;     // D[i-1], D[i-2], D[i-3] (1: harmless before row 0)
+  double m12 = 0, m13 = 0, m23 = 0;  // L[i-1][i-2], L[i-1][i-3], L[i-2][i-3]
   double y1 = 0, y2 = 0, y3 = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double u3 = i >= 3 ? a3[i] : 0.0;

@@ -34,13 +34,13 @@ bool backend_available(WhittakerBackend backend) {
 
 WhittakerBackend best_backend() { return detail::resolve_kernels(WhittakerBackend::automatic)->backend; }
 
-Result<std::vector<double>> whittaker_smooth(std::span<const double> y, std::span<const double> weights,
-                                             double lam, int diff_order, WhittakerBackend backend) {
+Result<std::vector<double>> whittaker_smooth(std::span<const double> y, std::span<const double> weights, double lam,
+                                             int diff_order, WhittakerBackend backend) {
   if (weights.size() != y.size()) {
-    return fail(Errc::invalid_argument,
-                fmt::format("weights: {} values for {} data points", weights.size(), y.size()));
+    return fail(Errc::invalid_argument, fmt::format("weights: {} values for {} data points", weights.size(), y.size()));
   }
-  if (!(lam > 0) || !std::isfinite(lam)) return fail(Errc::invalid_argument, fmt::format("lam: must be > 0, got {}", lam));
+  if (!(lam > 0) || !std::isfinite(lam))
+    return fail(Errc::invalid_argument, fmt::format("lam: must be > 0, got {}", lam));
   if (diff_order < 1 || diff_order > detail::max_diff_order) {
     return fail(Errc::invalid_argument,
                 fmt::format("diff_order: must be in [1, {}], got {}", detail::max_diff_order, diff_order));

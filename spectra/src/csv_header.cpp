@@ -30,8 +30,10 @@ void append_quoted(std::string& out, std::string_view s) {
       case '\r': out += "\\r"; break;
       case '\t': out += "\\t"; break;
       default:
-        if (is_control(c)) out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
-        else out += c;
+        if (is_control(c))
+          out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
+        else
+          out += c;
     }
   }
   out += '"';
@@ -77,10 +79,14 @@ std::size_t read_quoted(std::string_view s, std::string& out) {
         for (std::size_t k = 1; k <= 4; ++k) {
           const char h = s[i + k];
           cp <<= 4;
-          if (h >= '0' && h <= '9') cp |= static_cast<unsigned>(h - '0');
-          else if (h >= 'a' && h <= 'f') cp |= static_cast<unsigned>(h - 'a' + 10);
-          else if (h >= 'A' && h <= 'F') cp |= static_cast<unsigned>(h - 'A' + 10);
-          else return std::string_view::npos;
+          if (h >= '0' && h <= '9')
+            cp |= static_cast<unsigned>(h - '0');
+          else if (h >= 'a' && h <= 'f')
+            cp |= static_cast<unsigned>(h - 'a' + 10);
+          else if (h >= 'A' && h <= 'F')
+            cp |= static_cast<unsigned>(h - 'A' + 10);
+          else
+            return std::string_view::npos;
         }
         append_utf8(out, cp);
         i += 4;
@@ -96,13 +102,17 @@ std::size_t read_quoted(std::string_view s, std::string& out) {
 
 std::string header_line(std::string_view key, std::string_view value) {
   std::string out = "# ";
-  if (needs_quotes(key, true)) append_quoted(out, key);
-  else out += key;
+  if (needs_quotes(key, true))
+    append_quoted(out, key);
+  else
+    out += key;
   out += ':';
   if (value.empty()) return out;
   out += ' ';
-  if (needs_quotes(value, false)) append_quoted(out, value);
-  else out += value;
+  if (needs_quotes(value, false))
+    append_quoted(out, value);
+  else
+    out += value;
   return out;
 }
 

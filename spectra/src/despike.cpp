@@ -61,7 +61,8 @@ Result<DespikeResult> despike_whitaker_hayes(std::span<const double> y, const De
   if (auto r = detail::check_min_size(kStage, "y", y.size(), 3); !r) return tl::unexpected(r.error());
   if (auto r = detail::check_finite(kStage, "y", y); !r) return tl::unexpected(r.error());
   if (!(params.threshold > 0) || !std::isfinite(params.threshold))
-    return detail::bad_parameter(kStage, "threshold", fmt::format("must be a positive number, got {}", params.threshold));
+    return detail::bad_parameter(kStage, "threshold",
+                                 fmt::format("must be a positive number, got {}", params.threshold));
   if (params.window_half_width < 1)
     return detail::bad_parameter(kStage, "window_half_width",
                                  fmt::format("must be at least 1, got {}", params.window_half_width));
@@ -75,9 +76,9 @@ Result<DespikeResult> despike_whitaker_hayes(std::span<const double> y, const De
                                              params.window_half_width, (params.max_spike_width + 1) / 2));
   const std::size_t n = y.size();
   if (static_cast<std::size_t>(params.max_spike_width) + 2 > n)
-    return detail::bad_parameter(kStage, "max_spike_width",
-                                 fmt::format("({}) plus its two neighbours is longer than the spectrum ({} points)",
-                                             params.max_spike_width, n));
+    return detail::bad_parameter(
+        kStage, "max_spike_width",
+        fmt::format("({}) plus its two neighbours is longer than the spectrum ({} points)", params.max_spike_width, n));
 
   const Scores scores = score_differences(y);
   const double thr = params.threshold;

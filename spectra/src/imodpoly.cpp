@@ -76,7 +76,8 @@ Result<BaselineResult> imodpoly(std::span<const double> x, std::span<const doubl
     const auto used = (w.array() > 0).count();
     if (used < cols)
       return fail(Errc::numerical, fmt::format("{}: only {} points keep a non-zero weight, a polynomial of order {} "
-                                               "needs {}", kStage, used, params.poly_order, cols));
+                                               "needs {}",
+                                               kStage, used, params.poly_order, cols));
     sqrt_w = w.cwiseSqrt();
     solver.compute(sqrt_w.asDiagonal() * vander);
     return {};

@@ -58,16 +58,17 @@ Result<ResponseCorrection> compute_response_correction(std::span<const double> s
                                                        const ResponseCorrectionOptions& o) {
   const std::size_t n = shift_cm1.size();
   if (glass_counts.size() != n)
-    return fail(Errc::invalid_argument, fmt::format("glass_counts: {} values for a shift axis of {}", glass_counts.size(), n));
+    return fail(Errc::invalid_argument,
+                fmt::format("glass_counts: {} values for a shift axis of {}", glass_counts.size(), n));
   if (n < 8) return fail(Errc::invalid_argument, fmt::format("shift_cm1: {} points is too few", n));
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(shift_cm1[i]) || !std::isfinite(glass_counts[i]))
       return fail(Errc::invalid_argument, fmt::format("shift_cm1: point {} is not finite", i));
-    if (i > 0 && (shift_cm1[1] > shift_cm1[0] ? !(shift_cm1[i] > shift_cm1[i - 1]) : !(shift_cm1[i] < shift_cm1[i - 1])))
+    if (i > 0 &&
+        (shift_cm1[1] > shift_cm1[0] ? !(shift_cm1[i] > shift_cm1[i - 1]) : !(shift_cm1[i] < shift_cm1[i - 1])))
       return fail(Errc::invalid_argument, fmt::format("shift_cm1: not strictly monotonic at point {}", i));
   }
-  if (!(o.smoothing_half_width_cm1 > 0))
-    return fail(Errc::invalid_argument, "smoothing_half_width_cm1: must be > 0");
+  if (!(o.smoothing_half_width_cm1 > 0)) return fail(Errc::invalid_argument, "smoothing_half_width_cm1: must be > 0");
   if (!(o.min_signal_fraction > 0 && o.min_signal_fraction < 1))
     return fail(Errc::invalid_argument, "min_signal_fraction: must be in (0, 1)");
   if (o.excitation_nm && std::fabs(*o.excitation_nm - standard.excitation_nm) > 10)
@@ -82,10 +83,11 @@ Result<ResponseCorrection> compute_response_correction(std::span<const double> s
   double lo = std::max({standard.min_shift_cm1, x.front(), o.min_shift_cm1.value_or(-1e300)});
   double hi = std::min({standard.max_shift_cm1, x.back(), o.max_shift_cm1.value_or(1e300)});
   if (!(lo < hi))
-    return fail(Errc::invalid_argument,
-                fmt::format("shift_cm1: the glass spectrum ({:.1f}..{:.1f} cm-1) does not overlap the range {:.1f}..{:.1f} "
-                            "cm-1 certified for {} (and any limits given)", x.front(), x.back(), standard.min_shift_cm1,
-                            standard.max_shift_cm1, standard.id));
+    return fail(
+        Errc::invalid_argument,
+        fmt::format("shift_cm1: the glass spectrum ({:.1f}..{:.1f} cm-1) does not overlap the range {:.1f}..{:.1f} "
+                    "cm-1 certified for {} (and any limits given)",
+                    x.front(), x.back(), standard.min_shift_cm1, standard.max_shift_cm1, standard.id));
   const auto smooth = local_linear(x, y, o.smoothing_half_width_cm1);
 
   // Usable signal: the contiguous run around the maximum (inside [lo, hi]) above the floor.
@@ -102,8 +104,7 @@ Result<ResponseCorrection> compute_response_correction(std::span<const double> s
   std::size_t a = peak, b = peak;
   while (a > first && smooth[a - 1] > floor) --a;
   while (b < last && smooth[b + 1] > floor) ++b;
-  if (b < a + 2)
-    return fail(Errc::numerical, "glass_counts: the usable glass signal spans fewer than three points");
+  if (b < a + 2) return fail(Errc::numerical, "glass_counts: the usable glass signal spans fewer than three points");
 
   ResponseCorrection c;
   c.standard_id = standard.id;
@@ -140,7 +141,8 @@ Result<double> ResponseCorrection::factor_at(double s) const {
 Result<std::vector<double>> apply_response_correction(std::span<const double> shift_cm1, std::span<const double> counts,
                                                       const ResponseCorrection& c) {
   if (shift_cm1.size() != counts.size())
-    return fail(Errc::invalid_argument, fmt::format("counts: {} values for a shift axis of {}", counts.size(), shift_cm1.size()));
+    return fail(Errc::invalid_argument,
+                fmt::format("counts: {} values for a shift axis of {}", counts.size(), shift_cm1.size()));
   std::vector<double> out(counts.size());
   for (std::size_t i = 0; i < counts.size(); ++i) {
     auto f = c.factor_at(shift_cm1[i]);
@@ -156,7 +158,8 @@ Result<std::vector<double>> apply_response_correction(std::span<const double> sh
 Result<Spectrum> apply_response_correction(const Spectrum& s, const ResponseCorrection& c, OutOfRange policy) {
   if (auto ok = validate(s, "spectrum"); !ok) return tl::unexpected(ok.error());
   if (s.x_unit != XUnit::raman_shift_cm1)
-    return fail(Errc::invalid_argument, fmt::format("spectrum: x axis must be a Raman shift, not {}", to_string(s.x_unit)));
+    return fail(Errc::invalid_argument,
+                fmt::format("spectrum: x axis must be a Raman shift, not {}", to_string(s.x_unit)));
   Spectrum out = s;
   if (policy == OutOfRange::crop) {
     out.x.clear();
@@ -167,8 +170,9 @@ Result<Spectrum> apply_response_correction(const Spectrum& s, const ResponseCorr
         out.y.push_back(s.y[i]);
       }
     if (out.x.empty())
-      return fail(Errc::invalid_argument, fmt::format("spectrum: no point inside the correction range {:.1f}..{:.1f} cm-1",
-                                                      c.min_shift_cm1, c.max_shift_cm1));
+      return fail(Errc::invalid_argument,
+                  fmt::format("spectrum: no point inside the correction range {:.1f}..{:.1f} cm-1", c.min_shift_cm1,
+                              c.max_shift_cm1));
   }
   // Marked peak heights no longer describe the corrected counts; a later peak search re-marks.
   out.peaks.clear();

@@ -72,8 +72,8 @@ Result<IntensityStandard> parse_one(const nlohmann::json& j, std::string_view wh
     if (!(s.params[1] > 0) || !(s.params[2] > 0) || s.params[2] == 1.0)
       return fail(Errc::parse_error, fmt::format("{}: log_normal needs w > 0 and ro > 0, ro != 1", where));
   } else {
-    return fail(Errc::parse_error, fmt::format("{}: 'model' must be \"polynomial\" or \"log_normal\", got \"{}\"",
-                                               where, model));
+    return fail(Errc::parse_error,
+                fmt::format("{}: 'model' must be \"polynomial\" or \"log_normal\", got \"{}\"", where, model));
   }
   return s;
 }
@@ -133,9 +133,9 @@ Result<IntensityStandard> find_intensity_standard(std::span<const IntensityStand
 
 Result<double> certified_intensity(const IntensityStandard& standard, double shift_cm1) {
   if (!(shift_cm1 >= standard.min_shift_cm1 && shift_cm1 <= standard.max_shift_cm1))
-    return fail(Errc::invalid_argument, fmt::format("shift_cm1: {} is outside the certified range {}..{} cm-1 of {}",
-                                                    shift_cm1, standard.min_shift_cm1, standard.max_shift_cm1,
-                                                    standard.id));
+    return fail(Errc::invalid_argument,
+                fmt::format("shift_cm1: {} is outside the certified range {}..{} cm-1 of {}", shift_cm1,
+                            standard.min_shift_cm1, standard.max_shift_cm1, standard.id));
   return standard.evaluate(shift_cm1);
 }
 

@@ -27,8 +27,8 @@ std::string_view form_name(Form f) {
 
 struct Token {
   Form form = Form::affn;
-  double value = 0;       // the number (the repeat count for DUP)
-  int decimals = 0;       // its resolution is 10^-decimals
+  double value = 0;  // the number (the repeat count for DUP)
+  int decimals = 0;  // its resolution is 10^-decimals
 };
 
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
@@ -138,8 +138,8 @@ struct Decoder {
   XppData out;
   std::size_t max_points = 0;
   bool have_last = false;
-  double last = 0;        // the last ordinate decoded
-  double last_dif = 0;    // the last difference applied
+  double last = 0;           // the last ordinate decoded
+  double last_dif = 0;       // the last difference applied
   bool dif_pending = false;  // the previous line ended on a DIF: its last ordinate comes again
   int max_decimals = 0;
   double dif_sum_abs = 0;  // |differences| added since the last absolute value (rounding bound)
@@ -172,8 +172,8 @@ Result<XppData> decode_xppyy(std::span<const TextLine> lines, std::string_view w
     if (!x) return tl::unexpected(x.error());
     if (!*x) continue;  // blank line
     if ((*x)->form != Form::affn)
-      return fail(Errc::parse_error, fmt::format("{}:{}: a data line must start with its X value in AFFN, not {}",
-                                                 what, tl.number, form_name((*x)->form)));
+      return fail(Errc::parse_error, fmt::format("{}:{}: a data line must start with its X value in AFFN, not {}", what,
+                                                 tl.number, form_name((*x)->form)));
     XLineStart start{tl.number, (*x)->value, std::pow(10.0, -(*x)->decimals),
                      d.dif_pending ? d.out.y_file.size() - 1 : d.out.y_file.size()};
     d.out.line_starts.push_back(start);
@@ -215,7 +215,8 @@ Result<XppData> decode_xppyy(std::span<const TextLine> lines, std::string_view w
         prev_form = Form::affn;
       } else if (tok.form == Form::dif) {
         if (!d.have_last)
-          return fail(Errc::parse_error, fmt::format("{}:{}: a DIF value needs an ordinate before it", what, tl.number));
+          return fail(Errc::parse_error,
+                      fmt::format("{}:{}: a DIF value needs an ordinate before it", what, tl.number));
         d.last_dif = tok.value;
         d.dif_sum_abs += std::abs(tok.value);
         if (auto r = push(d.last + tok.value, tl.number); !r) return tl::unexpected(r.error());
@@ -224,8 +225,9 @@ Result<XppData> decode_xppyy(std::span<const TextLine> lines, std::string_view w
         if (!prev_form || prev_dup || prev_checkpoint)
           return fail(Errc::parse_error,
                       fmt::format("{}:{}: a DUP count must follow a value on the same line{}", what, tl.number,
-                                  prev_dup ? " (not another DUP count)"
-                                           : prev_checkpoint ? " (not the Y checkpoint)" : ""));
+                                  prev_dup          ? " (not another DUP count)"
+                                  : prev_checkpoint ? " (not the Y checkpoint)"
+                                                    : ""));
         const double count = tok.value;
         if (count < 1 || count - 1 > static_cast<double>(d.max_points - d.out.y_file.size()))
           return fail(Errc::parse_error, fmt::format("{}:{}: DUP count {} is out of range", what, tl.number, count));
@@ -256,8 +258,8 @@ Result<AffnTable> decode_affn_table(std::span<const TextLine> lines, std::string
       rest.remove_prefix(e == std::string_view::npos ? rest.size() : e);
       const auto v = parse_double(tok);
       if (!v)
-        return fail(Errc::parse_error, fmt::format("{}:{}: '{}' is not a finite number", what, tl.number,
-                                                   sanitize_value(tok, 40)));
+        return fail(Errc::parse_error,
+                    fmt::format("{}:{}: '{}' is not a finite number", what, tl.number, sanitize_value(tok, 40)));
       if (table.values.size() >= max_values)
         return fail(Errc::parse_error, fmt::format("{}:{}: more than {} values", what, tl.number, max_values));
       table.values.push_back(*v);

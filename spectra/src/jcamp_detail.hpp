@@ -26,10 +26,10 @@ struct TextLine {
 
 // `##LABEL=value`; the value runs on over the following lines until the next `##`.
 struct Ldr {
-  std::string label;            // as written, blanks around it trimmed
-  std::string key;              // normalised: upper case, blanks, '-', '/' and '_' removed
-  std::size_t line = 0;         // line of the `##`
-  std::vector<TextLine> lines;  // lines[0]: text after '=' (leading blanks trimmed), then the rest
+  std::string label;                        // as written, blanks around it trimmed
+  std::string key;                          // normalised: upper case, blanks, '-', '/' and '_' removed
+  std::size_t line = 0;                     // line of the `##`
+  std::vector<TextLine> lines;              // lines[0]: text after '=' (leading blanks trimmed), then the rest
   [[nodiscard]] std::string value() const;  // all lines joined with '\n', trimmed
 };
 
@@ -63,8 +63,8 @@ double x_at(double first_x, double delta_x, std::size_t i);
 // describes (a DIF Y checkpoint describes the previous line's last point).
 struct XLineStart {
   std::size_t line = 0;
-  double x_file = 0;           // the X as written (before XFACTOR)
-  double x_resolution = 0;     // one unit in the last written digit of that X
+  double x_file = 0;        // the X as written (before XFACTOR)
+  double x_resolution = 0;  // one unit in the last written digit of that X
   std::size_t first_index = 0;
 };
 

@@ -50,8 +50,8 @@ Result<std::vector<Ldr>> split_ldrs(std::span<const TextLine> lines, std::string
     const std::string_view body = trim_blanks(tl.text).substr(2);
     const auto eq = body.find('=');
     if (eq == std::string_view::npos)
-      return fail(Errc::parse_error, fmt::format("{}:{}: label '##{}' has no '='", what, tl.number,
-                                                 sanitize_value(body, 40)));
+      return fail(Errc::parse_error,
+                  fmt::format("{}:{}: label '##{}' has no '='", what, tl.number, sanitize_value(body, 40)));
     Ldr ldr;
     ldr.label = std::string(trim_blanks(body.substr(0, eq)));
     ldr.key = normalise_label(ldr.label);
@@ -125,8 +125,8 @@ Result<std::vector<Block>> split_blocks(std::string_view text, std::string_view 
       done.push_back(std::move(b));
     } else {
       if (open.empty())
-        return fail(Errc::parse_error, fmt::format("{}:{}: ##{}= outside a block (a block starts with ##TITLE=)",
-                                                   what, ldr.line, sanitize_value(ldr.label, 40)));
+        return fail(Errc::parse_error, fmt::format("{}:{}: ##{}= outside a block (a block starts with ##TITLE=)", what,
+                                                   ldr.line, sanitize_value(ldr.label, 40)));
       open.back().ldrs.push_back(std::move(ldr));
     }
   }

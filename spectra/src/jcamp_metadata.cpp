@@ -37,9 +37,12 @@ std::string json_text(const nlohmann::json& j) {
   const std::string dumped = j.dump(-1, ' ', /*ensure_ascii=*/true, nlohmann::json::error_handler_t::replace);
   std::string out;
   for (char c : dumped) {
-    if (c == '$') out += "\\u0024";
-    else if (c == '#') out += "\\u0023";
-    else out += c;
+    if (c == '$')
+      out += "\\u0024";
+    else if (c == '#')
+      out += "\\u0023";
+    else
+      out += c;
   }
   return out;
 }
@@ -113,7 +116,8 @@ std::optional<std::string> long_date(std::string_view t) {
   }
   std::string zone;
   const std::string_view rest = t.substr(p);
-  if (rest == "Z") zone = "+0000";
+  if (rest == "Z")
+    zone = "+0000";
   else if (rest.size() == 6 && (rest[0] == '+' || rest[0] == '-') && digits_at(rest, 1, 2) && rest[3] == ':' &&
            digits_at(rest, 4, 2))
     zone = fmt::format("{}{}{}", rest[0], rest.substr(1, 2), rest.substr(4, 2));
@@ -176,13 +180,13 @@ Result<std::optional<Field>> decode_private_field(const Ldr& ldr, std::string_vi
   const auto j = nlohmann::json::parse(joined, nullptr, /*allow_exceptions=*/false);
   if (pair_form) {
     if (!j.is_array() || j.size() != 2 || !j[0].is_string() || !j[1].is_string())
-      return fail(Errc::parse_error,
-                  fmt::format("{}:{}: ##{}= must hold a JSON array [\"key\", \"value\"]", what, ldr.line, k_private_prefix));
+      return fail(Errc::parse_error, fmt::format("{}:{}: ##{}= must hold a JSON array [\"key\", \"value\"]", what,
+                                                 ldr.line, k_private_prefix));
     return std::optional<Field>{Field{j[0].get<std::string>(), j[1].get<std::string>()}};
   }
   if (!j.is_string())
-    return fail(Errc::parse_error, fmt::format("{}:{}: ##{}=: a value starting with '\"' must be a JSON string",
-                                               what, ldr.line, sanitize_value(label, 40)));
+    return fail(Errc::parse_error, fmt::format("{}:{}: ##{}=: a value starting with '\"' must be a JSON string", what,
+                                               ldr.line, sanitize_value(label, 40)));
   const auto b = rest.find_first_not_of(" \t");
   return std::optional<Field>{Field{std::string(rest.substr(b)), j.get<std::string>()}};
 }
@@ -192,8 +196,10 @@ void append_standard_metadata(std::string& out, const Spectrum& s) {
   append_label(out, "ORIGIN",
                extra_or(s, "jcamp.ORIGIN", m.software_version.empty() ? "RamanBench" : m.software_version));
   append_label(out, "OWNER", extra_or(s, "jcamp.OWNER", ""));
-  if (const auto d = long_date(m.timestamp_utc)) append_label(out, "LONGDATE", *d);
-  else if (m.extra.contains("jcamp.LONGDATE")) append_label(out, "LONGDATE", m.extra.at("jcamp.LONGDATE"));
+  if (const auto d = long_date(m.timestamp_utc))
+    append_label(out, "LONGDATE", *d);
+  else if (m.extra.contains("jcamp.LONGDATE"))
+    append_label(out, "LONGDATE", m.extra.at("jcamp.LONGDATE"));
   if (!m.sample.empty()) append_label(out, "SAMPLE DESCRIPTION", m.sample);
   if (!m.instrument_model.empty() || !m.instrument_serial.empty()) {
     std::string system = m.instrument_model;

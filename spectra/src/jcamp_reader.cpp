@@ -20,8 +20,9 @@ using jcamp::Ldr;
 
 // Labels that describe the data layout; they are consumed here, not kept as metadata.
 constexpr std::array<std::string_view, 21> k_structural = {
-    "JCAMPDX", "DATACLASS", "XUNITS", "YUNITS", "XFACTOR", "YFACTOR", "FIRSTX", "LASTX", "DELTAX", "MINX", "MAXX",
-    "MINY",    "MAXY",      "FIRSTY", "LASTY",  "NPOINTS", "XYDATA",  "XYPOINTS", "PEAKTABLE", "BLOCKS", "NTUPLES"};
+    "JCAMPDX", "DATACLASS", "XUNITS", "YUNITS",   "XFACTOR",   "YFACTOR", "FIRSTX",
+    "LASTX",   "DELTAX",    "MINX",   "MAXX",     "MINY",      "MAXY",    "FIRSTY",
+    "LASTY",   "NPOINTS",   "XYDATA", "XYPOINTS", "PEAKTABLE", "BLOCKS",  "NTUPLES"};
 
 bool structural(std::string_view key) {
   return std::find(k_structural.begin(), k_structural.end(), key) != k_structural.end();
@@ -46,8 +47,9 @@ struct BlockReader {
     const Ldr* l = find(key);
     if (!l) return std::optional<double>{};
     const auto v = parse_double(l->value());
-    if (!v) return error(l->line, fmt::format("##{}= '{}' is not a finite number", l->label,
-                                              jcamp::sanitize_value(l->value(), 40)));
+    if (!v)
+      return error(l->line,
+                   fmt::format("##{}= '{}' is not a finite number", l->label, jcamp::sanitize_value(l->value(), 40)));
     return std::optional<double>{*v};
   }
 
@@ -102,9 +104,12 @@ struct BlockReader {
     if (!*first) return error(l.line, "##XYDATA= needs ##FIRSTX=");
     double dx = 0;
     if (n > 1) {
-      if (*last) dx = (**last - **first) / static_cast<double>(n - 1);
-      else if (*delta) dx = **delta;
-      else return error(l.line, "##XYDATA= needs ##LASTX= or ##DELTAX=");
+      if (*last)
+        dx = (**last - **first) / static_cast<double>(n - 1);
+      else if (*delta)
+        dx = **delta;
+      else
+        return error(l.line, "##XYDATA= needs ##LASTX= or ##DELTAX=");
     }
     // The X check: each line's X (times XFACTOR) must be the x of its first ordinate, within
     // half a point plus the precision the X was written with.
@@ -199,8 +204,8 @@ struct BlockReader {
     for (const auto& [field, line] : own)
       if (auto r = apply_field(s, field.first, field.second); !r) return error(line, r.error().message);
     if (s.x_unit != axis_unit)
-      return error(find("XUNITS")->line, fmt::format("##XUNITS= contradicts ##{} x_unit={}", jcamp::k_private_prefix,
-                                                     to_string(s.x_unit)));
+      return error(find("XUNITS")->line,
+                   fmt::format("##XUNITS= contradicts ##{} x_unit={}", jcamp::k_private_prefix, to_string(s.x_unit)));
     return {};
   }
 
@@ -223,11 +228,12 @@ struct BlockReader {
     if (!xy && !pts && !peaks) {
       for (const char* key : {"NPOINTS", "FIRSTX", "LASTX", "DELTAX"})
         if (const Ldr* l = find(key))
-          return error(l->line, fmt::format("##{}= but the block has no ##XYDATA=, ##XYPOINTS= or ##PEAK TABLE=",
-                                            l->label));
+          return error(l->line,
+                       fmt::format("##{}= but the block has no ##XYDATA=, ##XYPOINTS= or ##PEAK TABLE=", l->label));
       return std::optional<Spectrum>{};
     }
-    if (xy && pts) return error(pts->line, fmt::format("both ##XYDATA= (line {}) and ##XYPOINTS= in one block", xy->line));
+    if (xy && pts)
+      return error(pts->line, fmt::format("both ##XYDATA= (line {}) and ##XYPOINTS= in one block", xy->line));
     auto unit = x_unit();
     auto xf = factor("XFACTOR");
     auto yf = factor("YFACTOR");

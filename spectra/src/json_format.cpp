@@ -16,8 +16,7 @@ Result<std::vector<double>> number_array(const nlohmann::json& j, std::string_vi
   std::vector<double> v;
   v.reserve(j.size());
   for (std::size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_number())
-      return fail(Errc::parse_error, fmt::format("{}: '{}[{}]' is not a number", what, key, i));
+    if (!j[i].is_number()) return fail(Errc::parse_error, fmt::format("{}: '{}[{}]' is not a number", what, key, i));
     v.push_back(j[i].get<double>());
   }
   return v;
@@ -86,13 +85,17 @@ Result<Spectrum> from_json(const nlohmann::json& j, std::string_view what) {
     return {};
   };
   Metadata& m = s.meta;
-  for (auto [key, field] : {std::pair{"title", &m.title}, {"sample", &m.sample},
-                            {"instrument_model", &m.instrument_model}, {"instrument_serial", &m.instrument_serial},
-                            {"timestamp_utc", &m.timestamp_utc}, {"software_version", &m.software_version}}) {
+  for (auto [key, field] : {std::pair{"title", &m.title},
+                            {"sample", &m.sample},
+                            {"instrument_model", &m.instrument_model},
+                            {"instrument_serial", &m.instrument_serial},
+                            {"timestamp_utc", &m.timestamp_utc},
+                            {"software_version", &m.software_version}}) {
     if (auto r = str(key, *field); !r) return tl::unexpected(r.error());
   }
   std::optional<double> integration_ms;
-  for (auto [key, field] : {std::pair{"integration_ms", &integration_ms}, {"excitation_nm", &m.excitation_nm},
+  for (auto [key, field] : {std::pair{"integration_ms", &integration_ms},
+                            {"excitation_nm", &m.excitation_nm},
                             {"laser_power_mw", &m.laser_power_mw},
                             {"detector_temperature_c", &m.detector_temperature_c}}) {
     if (auto r = num(key, *field); !r) return tl::unexpected(r.error());
@@ -118,7 +121,8 @@ Result<Spectrum> from_json(const nlohmann::json& j, std::string_view what) {
     m.wavelength_coeffs = std::move(*c);
   }
   if (md.contains("extra")) {
-    if (!md["extra"].is_object()) return fail(Errc::parse_error, fmt::format("{}: 'metadata.extra' must be an object", what));
+    if (!md["extra"].is_object())
+      return fail(Errc::parse_error, fmt::format("{}: 'metadata.extra' must be an object", what));
     for (const auto& [k, v] : md["extra"].items()) {
       if (!v.is_string())
         return fail(Errc::parse_error, fmt::format("{}: 'metadata.extra.{}' must be a string", what, k));
@@ -164,7 +168,8 @@ Result<Spectrum> parse_json(std::string_view text, std::string_view what) {
 
 Result<void> write_json(const std::filesystem::path& path, const Spectrum& s, JsonContent content) {
   // Invalid UTF-8 from a foreign file (a Latin-1 "µ") is replaced, never thrown.
-  return write_file_atomic(path, to_json(s, content).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  return write_file_atomic(path,
+                           to_json(s, content).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 Result<Spectrum> read_json(const std::filesystem::path& path) {

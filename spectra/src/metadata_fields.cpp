@@ -27,8 +27,7 @@ std::optional<double> parse_double(std::string_view text) {
   if (text.size() > 1 && text.front() == '+' && text[1] != '-') text.remove_prefix(1);
   double v = 0;
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || ptr != text.data() + text.size() || text.empty() || !std::isfinite(v))
-    return std::nullopt;
+  if (ec != std::errc() || ptr != text.data() + text.size() || text.empty() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
 
@@ -83,12 +82,15 @@ Result<void> apply_field(Spectrum& s, std::string_view key, std::string_view raw
     int n = 0;
     const auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), n);
     if (ec != std::errc() || p != value.data() + value.size() || n < 1)
-      return fail(Errc::parse_error, fmt::format("metadata field 'accumulations': '{}' is not a positive integer", value));
+      return fail(Errc::parse_error,
+                  fmt::format("metadata field 'accumulations': '{}' is not a positive integer", value));
     m.accumulations = n;
   } else if (key == "excitation_nm" || key == "laser_power_mw" || key == "detector_temperature_c") {
     auto v = number(key, value);
     if (!v) return tl::unexpected(v.error());
-    (key == "excitation_nm" ? m.excitation_nm : key == "laser_power_mw" ? m.laser_power_mw : m.detector_temperature_c) = *v;
+    (key == "excitation_nm"    ? m.excitation_nm
+     : key == "laser_power_mw" ? m.laser_power_mw
+                               : m.detector_temperature_c) = *v;
   } else if (key == "timestamp_utc") {
     m.timestamp_utc = value;
   } else if (key == "processing") {
@@ -96,7 +98,8 @@ Result<void> apply_field(Spectrum& s, std::string_view key, std::string_view raw
     if (!j.is_array()) return fail(Errc::parse_error, "metadata field 'processing': expected a JSON array of strings");
     m.processing.clear();
     for (const auto& e : j) {
-      if (!e.is_string()) return fail(Errc::parse_error, "metadata field 'processing': expected a JSON array of strings");
+      if (!e.is_string())
+        return fail(Errc::parse_error, "metadata field 'processing': expected a JSON array of strings");
       m.processing.push_back(e.get<std::string>());
     }
   } else if (key == "software_version") {

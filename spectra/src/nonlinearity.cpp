@@ -29,8 +29,8 @@ Result<std::vector<double>> correct_nonlinearity(std::span<const double> dark_co
     const double factor = evaluate_polynomial(params.coeffs, c);
     if (!(factor > 0) || !std::isfinite(factor))
       return fail(Errc::numerical,
-                  fmt::format("{}: correction polynomial is {} at pixel {} ({} counts); it must be positive",
-                              kStage, factor, i, c));
+                  fmt::format("{}: correction polynomial is {} at pixel {} ({} counts); it must be positive", kStage,
+                              factor, i, c));
     out[i] = c / factor + params.dark_offset_counts;
   }
   return out;

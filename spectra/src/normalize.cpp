@@ -20,8 +20,7 @@ std::vector<double> scaled(std::span<const double> y, double offset, double divi
 }
 
 tl::unexpected<Error> no_scale(std::string_view method, std::string_view what, double value) {
-  return fail(Errc::invalid_argument,
-              fmt::format("{}: method {} needs {} > 0, got {}", kStage, method, what, value));
+  return fail(Errc::invalid_argument, fmt::format("{}: method {} needs {} > 0, got {}", kStage, method, what, value));
 }
 
 }  // namespace

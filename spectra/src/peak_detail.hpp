@@ -40,8 +40,8 @@ Prominences prominences_of_all_maxima(std::span<const double> x, const LocalMaxi
 
 // _peak_prominences's walk, limited to [peak - half_window, peak + half_window] (pass a
 // half_window >= x.size() for no window). Works for any valid peak index.
-void prominences_by_walk(std::span<const double> x, std::span<const std::size_t> peaks,
-                         std::size_t half_window, Prominences& out);
+void prominences_by_walk(std::span<const double> x, std::span<const std::size_t> peaks, std::size_t half_window,
+                         Prominences& out);
 
 // _peak_widths; the prominence data must already be validated (bases bracket the peak).
 void widths_by_walk(std::span<const double> x, std::span<const std::size_t> peaks, double rel_height,
@@ -56,7 +56,7 @@ std::vector<std::size_t> numpy_argsort(std::span<const double> values);
 void numpy_heap_argsort(std::span<const double> values, std::size_t* idx, std::ptrdiff_t count);
 
 // _select_by_peak_distance: 1 where a peak survives. `peaks` ascending, priority = heights.
-std::vector<std::uint8_t> select_by_distance(std::span<const std::size_t> peaks,
-                                             std::span<const double> priority, double distance);
+std::vector<std::uint8_t> select_by_distance(std::span<const std::size_t> peaks, std::span<const double> priority,
+                                             double distance);
 
 }  // namespace ramanbench::spectra::detail

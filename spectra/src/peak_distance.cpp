@@ -93,8 +93,10 @@ std::vector<std::size_t> numpy_argsort(std::span<const double> v) {
         std::size_t* right = hi - 1;
         std::swap(*mid, *right);  // park the pivot next to the end
         for (;;) {
-          do ++left; while (v[*left] < pivot);
-          do --right; while (pivot < v[*right]);
+          do ++left;
+          while (v[*left] < pivot);
+          do --right;
+          while (pivot < v[*right]);
           if (left >= right) break;
           std::swap(*left, *right);
         }
@@ -120,15 +122,14 @@ std::vector<std::size_t> numpy_argsort(std::span<const double> v) {
   return idx;
 }
 
-std::vector<std::uint8_t> select_by_distance(std::span<const std::size_t> peaks,
-                                             std::span<const double> priority, double distance) {
+std::vector<std::uint8_t> select_by_distance(std::span<const std::size_t> peaks, std::span<const double> priority,
+                                             double distance) {
   const std::size_t n = peaks.size();
   std::vector<std::uint8_t> keep(n, 1);
   // Peak spacings are whole samples, so scipy rounds the distance up. Clamp before the
   // conversion: a distance beyond the signal length removes all but one peak either way.
   const double rounded = std::ceil(distance);
-  const std::size_t min_spacing =
-      rounded > 4.0e15 ? std::size_t{1} << 52 : static_cast<std::size_t>(rounded);
+  const std::size_t min_spacing = rounded > 4.0e15 ? std::size_t{1} << 52 : static_cast<std::size_t>(rounded);
   const std::vector<std::size_t> order = numpy_argsort(priority);
   for (std::size_t r = n; r-- > 0;) {
     const std::size_t j = order[r];

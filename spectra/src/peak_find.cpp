@@ -62,7 +62,8 @@ Result<void> check_options(std::span<const double> signal, const FindPeaksOption
     return fail(Errc::invalid_argument, "distance: must be greater or equal to 1, was " + std::to_string(*o.distance));
   }
   if (o.width && !(o.rel_height >= 0.0)) {
-    return fail(Errc::invalid_argument, "rel_height: must be greater or equal to 0, was " + std::to_string(o.rel_height));
+    return fail(Errc::invalid_argument,
+                "rel_height: must be greater or equal to 0, was " + std::to_string(o.rel_height));
   }
   return detail::check_finite(signal);
 }

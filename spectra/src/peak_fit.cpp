@@ -24,18 +24,22 @@ Result<void> check_input(std::span<const double> x, std::span<const double> y, s
                          const PeakFitOptions& o) {
   if (x.size() != y.size()) return fail(Errc::invalid_argument, "x, y: lengths differ");
   for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) return fail(Errc::invalid_argument, "x, y: sample " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
+      return fail(Errc::invalid_argument, "x, y: sample " + std::to_string(i) + " is not finite");
   }
   for (std::size_t i = 2; i < x.size(); ++i) {
-    if ((x[i] - x[i - 1]) * (x[1] - x[0]) <= 0) return fail(Errc::invalid_argument, "x: not strictly monotonic at sample " + std::to_string(i));
+    if ((x[i] - x[i - 1]) * (x[1] - x[0]) <= 0)
+      return fail(Errc::invalid_argument, "x: not strictly monotonic at sample " + std::to_string(i));
   }
   for (std::size_t k = 0; k < guesses.size(); ++k) {
     const auto& g = guesses[k];
     if (!std::isfinite(g.center) || !std::isfinite(g.height) || !(g.fwhm > 0) || !std::isfinite(g.fwhm)) {
-      return fail(Errc::invalid_argument, "guesses[" + std::to_string(k) + "]: needs finite center and height and a positive fwhm");
+      return fail(Errc::invalid_argument,
+                  "guesses[" + std::to_string(k) + "]: needs finite center and height and a positive fwhm");
     }
   }
-  if (!(o.group_gap_fwhm >= 0) || !(o.window_fwhm > 0)) return fail(Errc::invalid_argument, "group_gap_fwhm, window_fwhm: must be >= 0 and > 0");
+  if (!(o.group_gap_fwhm >= 0) || !(o.window_fwhm > 0))
+    return fail(Errc::invalid_argument, "group_gap_fwhm, window_fwhm: must be >= 0 and > 0");
   if (o.max_evaluations < 0) return fail(Errc::invalid_argument, "max_evaluations: must be 0 (default) or positive");
   return {};
 }
@@ -88,21 +92,24 @@ Solved solve(const detail::GroupModel& model, const Eigen::VectorXd& start, int 
   const double s2 = n > m ? s.ssr / static_cast<double>(n - m) : infinity;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(jac, Eigen::ComputeThinV);
   const auto& sv = svd.singularValues();
-  const double cutoff = std::numeric_limits<double>::epsilon() * static_cast<double>(std::max(n, m)) * (sv.size() ? sv[0] : 0.0);
+  const double cutoff =
+      std::numeric_limits<double>::epsilon() * static_cast<double>(std::max(n, m)) * (sv.size() ? sv[0] : 0.0);
   Eigen::VectorXd inv_sq(m);
   bool degenerate = false;
   for (Eigen::Index i = 0; i < m; ++i) {
-    if (sv[i] > cutoff) inv_sq[i] = 1.0 / (sv[i] * sv[i]);
-    else { inv_sq[i] = 0.0; degenerate = true; }
+    if (sv[i] > cutoff)
+      inv_sq[i] = 1.0 / (sv[i] * sv[i]);
+    else {
+      inv_sq[i] = 0.0;
+      degenerate = true;
+    }
   }
   s.covariance = svd.matrixV() * inv_sq.asDiagonal() * svd.matrixV().transpose() * s2;
   if (degenerate) s.covariance.setConstant(infinity);  // as curve_fit: undetermined, not small
   return s;
 }
 
-Estimate estimate(const Solved& s, Eigen::Index i) {
-  return {s.p[i], std::sqrt(s.covariance(i, i))};
-}
+Estimate estimate(const Solved& s, Eigen::Index i) { return {s.p[i], std::sqrt(s.covariance(i, i))}; }
 
 // One group: its members, window [begin, end), model and latest solution.
 struct GroupState {
@@ -111,7 +118,7 @@ struct GroupState {
   std::size_t end = 0;
   detail::GroupModel model;
   Solved solved;
-  std::string unfittable;  // why the group is not fitted; empty when it is
+  std::string unfittable;          // why the group is not fitted; empty when it is
   std::vector<PeakGuess> guesses;  // of the members, for the bound check's scales
   [[nodiscard]] bool fitted() const { return unfittable.empty(); }
 };
@@ -128,8 +135,9 @@ std::string_view model_name(PeakShape shape, LocalBackground background) {
                                           : "pseudo-voigt on a linear background";
 }
 
-Result<GroupState> prepare_group(std::span<const double> x, std::span<const double> y, std::span<const PeakGuess> guesses,
-                                 std::vector<std::size_t> members, const PeakFitOptions& o) {
+Result<GroupState> prepare_group(std::span<const double> x, std::span<const double> y,
+                                 std::span<const PeakGuess> guesses, std::vector<std::size_t> members,
+                                 const PeakFitOptions& o) {
   GroupState g;
   const PeakGuess& first = guesses[members.front()];
   const PeakGuess& last = guesses[members.back()];
@@ -210,7 +218,8 @@ Eigen::VectorXd start_from_guesses(const GroupState& g, std::span<const PeakGues
     const PeakGuess& guess = guesses[g.members[k]];
     const Eigen::Index at = m.peak_offset(k);
     p[at] = guess.center;
-    p[at + 1] = std::clamp(guess.fwhm, m.lower[static_cast<std::size_t>(at) + 1], m.upper[static_cast<std::size_t>(at) + 1]);
+    p[at + 1] =
+        std::clamp(guess.fwhm, m.lower[static_cast<std::size_t>(at) + 1], m.upper[static_cast<std::size_t>(at) + 1]);
     // Inside the bound (at it the transform's slope vanishes and the fit could not move).
     const double above = guess.height - (offset + slope * (guess.center - m.x_reference));
     p[at + 2] = std::max(above, 0.5 * std::abs(guess.height) + 1e-12);
@@ -244,8 +253,10 @@ std::string line_status(const GroupState& g, std::size_t k) {
   check(at + 2, "height", std::max(std::abs(g.guesses[k].height), std::numeric_limits<double>::min()));
   if (m.shape == PeakShape::pseudo_voigt && m.eta_free[k]) {
     const double eta = p[static_cast<Eigen::Index>(at + 3)];
-    if (eta <= 1e-6) notes.push_back("eta at 0 (pure Gaussian)");
-    else if (eta >= 1.0 - 1e-6) notes.push_back("eta at 1 (pure Lorentzian)");
+    if (eta <= 1e-6)
+      notes.push_back("eta at 0 (pure Gaussian)");
+    else if (eta >= 1.0 - 1e-6)
+      notes.push_back("eta at 1 (pure Lorentzian)");
   }
   if (notes.empty()) return "ok";
   std::string out;
@@ -323,8 +334,8 @@ void report_group(const GroupState& g, std::size_t group_index, PeakFitResult& o
 
 }  // namespace
 
-Result<PeakFitResult> fit_peaks(std::span<const double> x, std::span<const double> y, std::span<const PeakGuess> guesses,
-                                const PeakFitOptions& o) {
+Result<PeakFitResult> fit_peaks(std::span<const double> x, std::span<const double> y,
+                                std::span<const PeakGuess> guesses, const PeakFitOptions& o) {
   if (auto ok = check_input(x, y, guesses, o); !ok) return tl::unexpected(ok.error());
   std::vector<GroupState> groups;
   for (auto& members : group_guesses(guesses, o.group_gap_fwhm)) {
@@ -384,7 +395,9 @@ Result<PeakFitResult> fit_peaks(std::span<const double> x, std::span<const doubl
   }
   out.noise = noise_sigma(residual);
   for (auto& fp : out.peaks)
-    fp.snr = !fp.fitted ? std::numeric_limits<double>::quiet_NaN() : out.noise > 0 ? fp.height.value / out.noise : infinity;
+    fp.snr = !fp.fitted      ? std::numeric_limits<double>::quiet_NaN()
+             : out.noise > 0 ? fp.height.value / out.noise
+                             : infinity;
   return out;
 }
 

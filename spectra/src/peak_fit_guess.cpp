@@ -22,7 +22,8 @@ Result<std::vector<PeakGuess>> guesses_from_peaks(std::span<const double> x, std
                                                   const PeakTable& table) {
   if (x.size() != y.size()) return fail(Errc::invalid_argument, "x, y: lengths differ");
   for (const std::size_t p : table.peaks) {
-    if (p == 0 || p + 1 >= y.size()) return fail(Errc::invalid_argument, "table: peak " + std::to_string(p) + " is not inside the signal");
+    if (p == 0 || p + 1 >= y.size())
+      return fail(Errc::invalid_argument, "table: peak " + std::to_string(p) + " is not inside the signal");
   }
   std::vector<double> left_ips;
   std::vector<double> right_ips;

@@ -158,19 +158,22 @@ double slope(double q, double lo, double hi) {
 
 Eigen::VectorXd GroupModel::to_internal(const Eigen::VectorXd& p) const {
   Eigen::VectorXd q(p.size());
-  for (Eigen::Index i = 0; i < p.size(); ++i) q[i] = internal(p[i], lower[static_cast<std::size_t>(i)], upper[static_cast<std::size_t>(i)]);
+  for (Eigen::Index i = 0; i < p.size(); ++i)
+    q[i] = internal(p[i], lower[static_cast<std::size_t>(i)], upper[static_cast<std::size_t>(i)]);
   return q;
 }
 
 Eigen::VectorXd GroupModel::to_external(const Eigen::VectorXd& q) const {
   Eigen::VectorXd p(q.size());
-  for (Eigen::Index i = 0; i < q.size(); ++i) p[i] = external(q[i], lower[static_cast<std::size_t>(i)], upper[static_cast<std::size_t>(i)]);
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    p[i] = external(q[i], lower[static_cast<std::size_t>(i)], upper[static_cast<std::size_t>(i)]);
   return p;
 }
 
 Eigen::VectorXd GroupModel::external_slopes(const Eigen::VectorXd& q) const {
   Eigen::VectorXd d(q.size());
-  for (Eigen::Index i = 0; i < q.size(); ++i) d[i] = slope(q[i], lower[static_cast<std::size_t>(i)], upper[static_cast<std::size_t>(i)]);
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    d[i] = slope(q[i], lower[static_cast<std::size_t>(i)], upper[static_cast<std::size_t>(i)]);
   return d;
 }
 

@@ -21,9 +21,9 @@ namespace ramanbench::spectra::detail {
 namespace {
 
 struct StackEntry {
-  double height;       // signal at the maximum
-  double lowest;       // lowest gap bottom between the entry below it on the stack and itself
-  std::size_t base;    // where that bottom is (the occurrence nearest the walking peak)
+  double height;     // signal at the maximum
+  double lowest;     // lowest gap bottom between the entry below it on the stack and itself
+  std::size_t base;  // where that bottom is (the occurrence nearest the walking peak)
 };
 
 }  // namespace

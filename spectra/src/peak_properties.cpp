@@ -12,7 +12,8 @@ namespace ramanbench::spectra {
 Result<void> detail::check_finite(std::span<const double> x) {
   if (detail::all_finite(x)) return {};
   for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x[i])) return fail(Errc::invalid_argument, "signal: sample " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(x[i]))
+      return fail(Errc::invalid_argument, "signal: sample " + std::to_string(i) + " is not finite");
   }
   return {};
 }
@@ -32,17 +33,19 @@ Result<Prominences> peak_prominences(std::span<const double> signal, std::span<c
   const auto half = detail::half_window(wlen, signal.size());
   if (!half) return tl::unexpected(half.error());
   for (const std::size_t p : peaks) {
-    if (p >= signal.size()) return fail(Errc::invalid_argument, "peaks: " + std::to_string(p) + " is not a valid index for the signal");
+    if (p >= signal.size())
+      return fail(Errc::invalid_argument, "peaks: " + std::to_string(p) + " is not a valid index for the signal");
   }
   Prominences out;
   detail::prominences_by_walk(signal, peaks, *half, out);
   return out;
 }
 
-Result<PeakWidths> peak_widths(std::span<const double> signal, std::span<const std::size_t> peaks,
-                               double rel_height, const Prominences& data) {
+Result<PeakWidths> peak_widths(std::span<const double> signal, std::span<const std::size_t> peaks, double rel_height,
+                               const Prominences& data) {
   if (auto ok = detail::check_finite(signal); !ok) return tl::unexpected(ok.error());
-  if (!(rel_height >= 0.0)) return fail(Errc::invalid_argument, "rel_height: must be greater or equal to 0, was " + std::to_string(rel_height));
+  if (!(rel_height >= 0.0))
+    return fail(Errc::invalid_argument, "rel_height: must be greater or equal to 0, was " + std::to_string(rel_height));
   const std::size_t n = peaks.size();
   if (data.prominences.size() != n || data.left_bases.size() != n || data.right_bases.size() != n) {
     return fail(Errc::invalid_argument, "prominence_data: arrays must have the same length as peaks");

@@ -7,8 +7,8 @@
 
 namespace ramanbench::spectra::detail {
 
-void prominences_by_walk(std::span<const double> x, std::span<const std::size_t> peaks,
-                         std::size_t half_window, Prominences& out) {
+void prominences_by_walk(std::span<const double> x, std::span<const std::size_t> peaks, std::size_t half_window,
+                         Prominences& out) {
   const std::size_t n = peaks.size();
   out.prominences.resize(n);
   out.left_bases.resize(n);

@@ -94,8 +94,8 @@ Result<Prepared> prepare(const Spectrum& in, const PipelineConfig& c, const Stag
     raw.assign(raw.begin() + first, raw.begin() + first + n);
     x = std::move(cr->x);
     y = std::move(cr->y);
-    r.applied.push_back(fmt::format("crop: {} .. {} ({} points)", format_double(range->first),
-                                    format_double(range->second), x.size()));
+    r.applied.push_back(
+        fmt::format("crop: {} .. {} ({} points)", format_double(range->first), format_double(range->second), x.size()));
   }
   if (c.intensity_response) {
     for (std::size_t i = 0; i < x.size(); ++i) {
@@ -143,7 +143,9 @@ Result<BaselineResult> fit_baseline(std::span<const double> x, std::span<const d
       case BaselineMethod::airpls: s.method = WhittakerMethod::airpls; break;
       case BaselineMethod::iarpls: s.method = WhittakerMethod::iarpls; break;
       case BaselineMethod::aspls: s.method = WhittakerMethod::aspls; break;
-      default: return fail(Errc::invalid_argument, "auto lam: only for the Whittaker methods (asls, arpls, airpls, iarpls, aspls)");
+      default:
+        return fail(Errc::invalid_argument,
+                    "auto lam: only for the Whittaker methods (asls, arpls, airpls, iarpls, aspls)");
     }
     if (b.max_iter) s.max_iter = *b.max_iter;
     if (b.tol) s.tol = *b.tol;
@@ -210,7 +212,7 @@ Result<PipelineResult> finish(const Spectrum& in, const PipelineConfig& c, Prepa
     const auto [mn, mx] = std::minmax_element(r.corrected.begin(), r.corrected.end());
     if (c.peaks.prominence_rel) opt.prominence = Interval::at_least(*c.peaks.prominence_rel * (*mx - *mn));
     if (!opt.prominence) opt.prominence = Interval::unbounded();  // computed for the table, no filter
-    if (!opt.width) opt.width = Interval::at_least(0.0);        // likewise
+    if (!opt.width) opt.width = Interval::at_least(0.0);          // likewise
     r.prominence_used = opt.prominence->min.value_or(0.0);
     auto t = observed(obs, "peaks", [&] { return find_peaks(r.corrected, opt); });
     if (!t) return tl::unexpected(in_stage("peaks", t.error()));
@@ -226,8 +228,8 @@ Result<PipelineResult> finish(const Spectrum& in, const PipelineConfig& c, Prepa
       row.snr = r.noise > 0 ? row.height / r.noise : 0.0;
       r.peaks.push_back(row);
     }
-    r.applied.push_back(fmt::format("peaks: find_peaks prominence>={} ({} peaks)", format_double(r.prominence_used),
-                                    r.peaks.size()));
+    r.applied.push_back(
+        fmt::format("peaks: find_peaks prominence>={} ({} peaks)", format_double(r.prominence_used), r.peaks.size()));
     if (c.peaks.fit && !r.peaks.empty()) {
       auto fits = observed(obs, "fit", [&]() -> Result<PeakFitResult> {
         auto g = guesses_from_peaks(r.x, r.corrected, *t);
@@ -251,8 +253,9 @@ Result<PipelineResult> finish(const Spectrum& in, const PipelineConfig& c, Prepa
           r.peaks[k].snr = r.noise > 0 ? r.peaks[k].height / r.noise : 0.0;
         }
       }
-      r.applied.push_back(fmt::format("fit: {} ({} groups{})", to_string(*c.peaks.fit), fits->groups.size(),
-                                      unfitted ? fmt::format("; {} of {} lines not fitted", unfitted, r.peaks.size()) : ""));
+      r.applied.push_back(
+          fmt::format("fit: {} ({} groups{})", to_string(*c.peaks.fit), fits->groups.size(),
+                      unfitted ? fmt::format("; {} of {} lines not fitted", unfitted, r.peaks.size()) : ""));
     }
   }
 
@@ -301,7 +304,8 @@ std::optional<BaselineMethod> parse_baseline_method(std::string_view name) {
   return std::nullopt;
 }
 
-Result<PipelineResult> run_pipeline(const Spectrum& input, const PipelineConfig& config, const StageObserver& observer) {
+Result<PipelineResult> run_pipeline(const Spectrum& input, const PipelineConfig& config,
+                                    const StageObserver& observer) {
   auto p = prepare(input, config, observer);
   if (!p) return tl::unexpected(p.error());
   auto base = observed(observer, "baseline", [&] { return fit_baseline(p->result.x, p->y, config.baseline); });
@@ -317,9 +321,8 @@ Result<std::vector<PipelineResult>> run_pipeline_batch(std::span<const Spectrum>
     if (!p) return tl::unexpected(Error{p.error().code, fmt::format("spectrum {}: {}", i, p.error().message)});
     prepared.push_back(std::move(*p));
   }
-  const bool same_length = std::all_of(prepared.begin(), prepared.end(), [&](const Prepared& p) {
-    return p.y.size() == prepared.front().y.size();
-  });
+  const bool same_length = std::all_of(prepared.begin(), prepared.end(),
+                                       [&](const Prepared& p) { return p.y.size() == prepared.front().y.size(); });
   std::vector<BaselineResult> bases;
   if (!prepared.empty() && same_length && has_batch_solver(config.baseline)) {
     std::vector<std::span<const double>> ys;
@@ -335,7 +338,8 @@ Result<std::vector<PipelineResult>> run_pipeline_batch(std::span<const Spectrum>
   } else {
     for (std::size_t i = 0; i < prepared.size(); ++i) {
       auto b = fit_baseline(prepared[i].result.x, prepared[i].y, config.baseline);
-      if (!b) return tl::unexpected(Error{b.error().code, fmt::format("spectrum {}: baseline: {}", i, b.error().message)});
+      if (!b)
+        return tl::unexpected(Error{b.error().code, fmt::format("spectrum {}: baseline: {}", i, b.error().message)});
       bases.push_back(std::move(*b));
     }
   }

@@ -9,8 +9,8 @@
 namespace ramanbench::spectra {
 namespace {
 
-#define RB_TRY(var, expr)                              \
-  auto var = (expr);                                   \
+#define RB_TRY(var, expr) \
+  auto var = (expr);      \
   if (!var) return tl::unexpected(var.error())
 
 // A find_peaks condition: a number (the minimum) or [min, max].
@@ -85,8 +85,10 @@ Result<void> read_peaks(const ConfigTable& t, PeakStage& pk) {
     return r;
   RB_TRY(en, t.boolean_or("enabled", true));
   pk.enabled = *en;
-  for (auto [key, field] : {std::pair{"prominence", &pk.find.prominence}, {"height", &pk.find.height},
-                            {"threshold", &pk.find.threshold}, {"width", &pk.find.width},
+  for (auto [key, field] : {std::pair{"prominence", &pk.find.prominence},
+                            {"height", &pk.find.height},
+                            {"threshold", &pk.find.threshold},
+                            {"width", &pk.find.width},
                             {"plateau_size", &pk.find.plateau_size}}) {
     RB_TRY(v, interval(t, key));
     *field = *v;
@@ -94,7 +96,8 @@ Result<void> read_peaks(const ConfigTable& t, PeakStage& pk) {
   RB_TRY(rel, t.number("prominence_rel"));
   if (*rel) {
     if (!(**rel >= 0 && **rel <= 1)) return tl::unexpected(t.error_at("prominence_rel", "must be in [0, 1]"));
-    if (pk.find.prominence) return tl::unexpected(t.error_at("prominence_rel", "give prominence or prominence_rel, not both"));
+    if (pk.find.prominence)
+      return tl::unexpected(t.error_at("prominence_rel", "give prominence or prominence_rel, not both"));
     pk.prominence_rel = *rel;
   }
   RB_TRY(dist, t.number("distance"));
@@ -113,8 +116,8 @@ Result<void> read_peaks(const ConfigTable& t, PeakStage& pk) {
 
 Result<PipelineConfig> parse_pipeline(const ConfigTable& root, std::span<const ReferenceStandard> standards) {
   PipelineConfig c;
-  if (auto r = root.allow_only({"dark", "nonlinearity", "despike", "xaxis", "crop", "smooth", "baseline", "normalize",
-                                "peaks", "fit"});
+  if (auto r = root.allow_only(
+          {"dark", "nonlinearity", "despike", "xaxis", "crop", "smooth", "baseline", "normalize", "peaks", "fit"});
       !r)
     return tl::unexpected(r.error());
 
@@ -127,12 +130,14 @@ Result<PipelineConfig> parse_pipeline(const ConfigTable& root, std::span<const R
     RB_TRY(px, t.number_array("electric_pixels"));
     if (*px) {
       for (double v : **px) {
-        if (v < 0 || v != std::floor(v)) return tl::unexpected(t.error_at("electric_pixels", "must be pixel indices >= 0"));
+        if (v < 0 || v != std::floor(v))
+          return tl::unexpected(t.error_at("electric_pixels", "must be pixel indices >= 0"));
         c.electric_dark_pixels.push_back(static_cast<std::size_t>(v));
       }
     }
     if (c.dark && !c.electric_dark_pixels.empty())
-      return tl::unexpected(t.error_at("electric_pixels", "give a stored dark spectrum or electric-dark pixels, not both"));
+      return tl::unexpected(
+          t.error_at("electric_pixels", "give a stored dark spectrum or electric-dark pixels, not both"));
   }
   RB_TRY(nl, root.table("nonlinearity"));
   if (*nl) {
@@ -211,7 +216,8 @@ Result<PipelineConfig> parse_pipeline(const ConfigTable& root, std::span<const R
     NormalizeParams np;
     np.method = *method;
     RB_TRY(bx, t.number("band_x"));
-    if (*method == NormalizeMethod::band && !*bx) return tl::unexpected(t.error_at("band_x", "is required for method band"));
+    if (*method == NormalizeMethod::band && !*bx)
+      return tl::unexpected(t.error_at("band_x", "is required for method band"));
     np.band_x = bx->value_or(0.0);
     c.normalize = np;
   }
@@ -228,10 +234,14 @@ Result<PipelineConfig> parse_pipeline(const ConfigTable& root, std::span<const R
     if (!shape) return tl::unexpected(t.error_at("profile", "must be gaussian, lorentzian or pseudo-voigt"));
     c.peaks.fit = *shape;
     RB_TRY(bg, t.string_or("background", "constant"));
-    if (*bg == "none") c.peaks.fit_background = LocalBackground::none;
-    else if (*bg == "constant") c.peaks.fit_background = LocalBackground::constant;
-    else if (*bg == "linear") c.peaks.fit_background = LocalBackground::linear;
-    else return tl::unexpected(t.error_at("background", "must be none, constant or linear"));
+    if (*bg == "none")
+      c.peaks.fit_background = LocalBackground::none;
+    else if (*bg == "constant")
+      c.peaks.fit_background = LocalBackground::constant;
+    else if (*bg == "linear")
+      c.peaks.fit_background = LocalBackground::linear;
+    else
+      return tl::unexpected(t.error_at("background", "must be none, constant or linear"));
   }
   return c;
 }

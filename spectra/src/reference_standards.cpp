@@ -151,16 +151,17 @@ Result<std::vector<EmissionLine>> parse_emission_lines(std::string_view csv_text
     }
     EmissionLine e;
     const auto col = [&](int c) -> std::string_view {
-      return c >= 0 && static_cast<std::size_t>(c) < fields.size() ? std::string_view(fields[static_cast<std::size_t>(c)])
-                                                                     : std::string_view();
+      return c >= 0 && static_cast<std::size_t>(c) < fields.size()
+                 ? std::string_view(fields[static_cast<std::size_t>(c)])
+                 : std::string_view();
     };
     if (!parse_number(col(wl_col), e.wavelength_nm_air) || !(e.wavelength_nm_air > 0))
-      return fail(Errc::parse_error, fmt::format("{}:{}: 'wavelength_nm_air' must be a positive number, got '{}'",
-                                                 what, line_no, col(wl_col)));
+      return fail(Errc::parse_error, fmt::format("{}:{}: 'wavelength_nm_air' must be a positive number, got '{}'", what,
+                                                 line_no, col(wl_col)));
     if (int_col >= 0 && !col(int_col).empty()) {
       if (!parse_number(col(int_col), e.relative_intensity) || e.relative_intensity < 0)
-        return fail(Errc::parse_error, fmt::format("{}:{}: 'relative_intensity' must be a number >= 0, got '{}'",
-                                                   what, line_no, col(int_col)));
+        return fail(Errc::parse_error, fmt::format("{}:{}: 'relative_intensity' must be a number >= 0, got '{}'", what,
+                                                   line_no, col(int_col)));
     }
     e.source = std::string(col(src_col));
     lines.push_back(std::move(e));
@@ -207,7 +208,8 @@ Result<ReferenceStandard> find_standard(std::span<const ReferenceStandard> stand
       if (xcal_detail::normalise_name(a) == key) return s;
     known += known.empty() ? s.name : ", " + s.name;
   }
-  return fail(Errc::invalid_argument, fmt::format("standard: unknown reference standard '{}' (known: {})", name, known));
+  return fail(Errc::invalid_argument,
+              fmt::format("standard: unknown reference standard '{}' (known: {})", name, known));
 }
 
 std::vector<EmissionLine> lines_in_range(std::span<const EmissionLine> lines, double min_nm, double max_nm) {

@@ -68,8 +68,8 @@ Result<void> check_params(int window_length, int polyorder, const SavgolOptions&
   if (polyorder < 0)
     return detail::bad_parameter(kStage, "polyorder", fmt::format("must be non-negative, got {}", polyorder));
   if (polyorder >= window_length)
-    return detail::bad_parameter(
-        kStage, "polyorder", fmt::format("({}) must be less than window_length ({})", polyorder, window_length));
+    return detail::bad_parameter(kStage, "polyorder",
+                                 fmt::format("({}) must be less than window_length ({})", polyorder, window_length));
   if (options.deriv < 0)
     return detail::bad_parameter(kStage, "deriv", fmt::format("must be non-negative, got {}", options.deriv));
   if (!(options.delta > 0) || !std::isfinite(options.delta))
@@ -85,8 +85,7 @@ double dot(const std::vector<double>& c, std::span<const double> y, std::size_t 
 
 }  // namespace
 
-Result<std::vector<double>> savgol_coeffs(int window_length, int polyorder, const SavgolOptions& options,
-                                          double pos) {
+Result<std::vector<double>> savgol_coeffs(int window_length, int polyorder, const SavgolOptions& options, double pos) {
   if (auto r = check_params(window_length, polyorder, options); !r) return tl::unexpected(r.error());
   if (pos < 0) pos = static_cast<double>(window_length - 1) / 2;
   if (!(pos < window_length) || !std::isfinite(pos))
@@ -101,9 +100,9 @@ Result<std::vector<double>> savgol_filter(std::span<const double> y, int window_
   // scipy 1.9+ accepts an even window but evaluates its interior half a sample to the right
   // of its edges (scipy gh-24512; the fix proposed upstream rejects it): refuse it here.
   if (window_length % 2 == 0)
-    return detail::bad_parameter(kStage, "window_length",
-                                 fmt::format("must be odd, got {} (an even window shifts the output half a sample)",
-                                             window_length));
+    return detail::bad_parameter(
+        kStage, "window_length",
+        fmt::format("must be odd, got {} (an even window shifts the output half a sample)", window_length));
   if (static_cast<std::size_t>(window_length) > y.size())
     return detail::bad_parameter(kStage, "window_length",
                                  fmt::format("({}) is longer than the spectrum ({} points)", window_length, y.size()));
@@ -122,8 +121,8 @@ Result<std::vector<double>> savgol_filter(std::span<const double> y, int window_
     const auto left = gram_coeffs(window_length, polyorder, options.deriv, options.delta, static_cast<double>(i));
     out[i] = dot(left, y, 0);
     const std::size_t j = n - h + i;  // right-edge output index
-    const auto right = gram_coeffs(window_length, polyorder, options.deriv, options.delta,
-                                   static_cast<double>(j - (n - w)));
+    const auto right =
+        gram_coeffs(window_length, polyorder, options.deriv, options.delta, static_cast<double>(j - (n - w)));
     out[j] = dot(right, y, n - w);
   }
   return out;

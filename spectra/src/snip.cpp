@@ -69,13 +69,12 @@ Result<BaselineResult> snip(std::span<const double> y, const SnipParams& params)
   int hw = 0;
   if (params.max_half_window) {
     hw = *params.max_half_window;
-    if (hw < 1)
-      return detail::bad_parameter(kStage, "max_half_window", fmt::format("must be at least 1, got {}", hw));
+    if (hw < 1) return detail::bad_parameter(kStage, "max_half_window", fmt::format("must be at least 1, got {}", hw));
     if (hw > max_allowed)
       return detail::bad_parameter(
           kStage, "max_half_window",
-          fmt::format("({}) is longer than the spectrum allows: at most (N-1)/2 = {} for {} points", hw,
-                      max_allowed, n));
+          fmt::format("({}) is longer than the spectrum allows: at most (N-1)/2 = {} for {} points", hw, max_allowed,
+                      n));
   } else {
     auto found = optimize_half_window(y, params.search);
     if (!found) return tl::unexpected(found.error());
@@ -83,14 +82,13 @@ Result<BaselineResult> snip(std::span<const double> y, const SnipParams& params)
   }
   const auto smooth_hw = static_cast<std::size_t>(params.smooth_half_window);
   if (2 * smooth_hw + 1 > n)
-    return detail::bad_parameter(kStage, "smooth_half_window",
-                                 fmt::format("({}) gives a window longer than the spectrum ({} points)",
-                                             params.smooth_half_window, n));
+    return detail::bad_parameter(
+        kStage, "smooth_half_window",
+        fmt::format("({}) gives a window longer than the spectrum ({} points)", params.smooth_half_window, n));
 
   const auto pad = static_cast<std::size_t>(hw);
-  const std::size_t ew = std::min(n, params.extrapolate_window > 0
-                                         ? static_cast<std::size_t>(params.extrapolate_window)
-                                         : pad);
+  const std::size_t ew =
+      std::min(n, params.extrapolate_window > 0 ? static_cast<std::size_t>(params.extrapolate_window) : pad);
   const std::size_t m = n + 2 * pad;
   // One 64-byte-aligned block for the two pass buffers (and the smoothing scratch), each
   // rounded up to whole cache lines so that all of them share an alignment: the vector

@@ -32,9 +32,8 @@ inline double clip_value(const SnipPass& p, std::size_t j) {
   }
   if constexpr (Order >= 8) {
     const std::size_t k2 = k / 2, k4 = k / 4, k34 = 3 * k / 4;
-    f = std::max(f, (-outer + 8 * (b[j - k34] + b[j + k34]) - 28 * (b[j - k2] + b[j + k2]) +
-                     56 * (b[j - k4] + b[j + k4])) /
-                        70);
+    f = std::max(
+        f, (-outer + 8 * (b[j - k34] + b[j + k34]) - 28 * (b[j - k2] + b[j + k2]) + 56 * (b[j - k4] + b[j + k4])) / 70);
   }
   const double keep = p.smooth ? p.smooth[j] : b[j];
   return b[j] > f ? f : keep;
@@ -70,21 +69,19 @@ __attribute__((target("avx2"))) void avx2_loop(const SnipPass& p) {
     // x / 2 == x * 0.5 exactly, so the multiply matches NumPy's division bit for bit.
     __m256d f = _mm256_mul_pd(outer, half);
     if constexpr (Order >= 4) {
-      const __m256d f4 = _mm256_div_pd(_mm256_add_pd(_mm256_xor_pd(outer, sign),
-                                                     _mm256_mul_pd(c4, pair_sum(b, j, k2))),
-                                       c6);
+      const __m256d f4 =
+          _mm256_div_pd(_mm256_add_pd(_mm256_xor_pd(outer, sign), _mm256_mul_pd(c4, pair_sum(b, j, k2))), c6);
       f = _mm256_max_pd(f, f4);
     }
     if constexpr (Order >= 6) {
-      const __m256d f6 = _mm256_div_pd(
-          _mm256_add_pd(_mm256_sub_pd(outer, _mm256_mul_pd(c6, pair_sum(b, j, k23))), _mm256_mul_pd(c15, pair_sum(b, j, k3))),
-          c20);
+      const __m256d f6 = _mm256_div_pd(_mm256_add_pd(_mm256_sub_pd(outer, _mm256_mul_pd(c6, pair_sum(b, j, k23))),
+                                                     _mm256_mul_pd(c15, pair_sum(b, j, k3))),
+                                       c20);
       f = _mm256_max_pd(f, f6);
     }
     if constexpr (Order >= 8) {
       const __m256d f8 = _mm256_div_pd(
-          _mm256_add_pd(_mm256_sub_pd(_mm256_add_pd(_mm256_xor_pd(outer, sign),
-                                                    _mm256_mul_pd(c8, pair_sum(b, j, k34))),
+          _mm256_add_pd(_mm256_sub_pd(_mm256_add_pd(_mm256_xor_pd(outer, sign), _mm256_mul_pd(c8, pair_sum(b, j, k34))),
                                       _mm256_mul_pd(c28, pair_sum(b, j, k2))),
                         _mm256_mul_pd(c56, pair_sum(b, j, k4))),
           c70);
@@ -146,17 +143,16 @@ __attribute__((target("avx512f"))) void avx512_loop(const SnipPass& p) {
     }
     if constexpr (Order >= 6) {
       const __m512d f6 = _mm512_div_pd(
-          _mm512_add_pd(_mm512_sub_pd(outer, product8(c6, pair_sum8(b, j, k23))),
-                        product8(c15, pair_sum8(b, j, k3))),
+          _mm512_add_pd(_mm512_sub_pd(outer, product8(c6, pair_sum8(b, j, k23))), product8(c15, pair_sum8(b, j, k3))),
           c20);
       f = max8(f, f6);
     }
     if constexpr (Order >= 8) {
-      const __m512d f8 = _mm512_div_pd(
-          _mm512_add_pd(_mm512_sub_pd(_mm512_add_pd(negate8(outer), product8(c8, pair_sum8(b, j, k34))),
-                                      product8(c28, pair_sum8(b, j, k2))),
-                        product8(c56, pair_sum8(b, j, k4))),
-          c70);
+      const __m512d f8 =
+          _mm512_div_pd(_mm512_add_pd(_mm512_sub_pd(_mm512_add_pd(negate8(outer), product8(c8, pair_sum8(b, j, k34))),
+                                                    product8(c28, pair_sum8(b, j, k2))),
+                                      product8(c56, pair_sum8(b, j, k4))),
+                        c70);
       f = max8(f, f8);
     }
     const __m512d v = _mm512_loadu_pd(b + j);

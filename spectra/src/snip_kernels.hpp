@@ -37,8 +37,8 @@ void snip_pass(const SnipPass& p);
 // advance together in chunks and the data are read from L1 instead of once per pass from L2.
 // Two buffers suffice because k never decreases: pass k+1 only overwrites values of pass
 // k-1 that pass k has already consumed.
-double* snip_passes_per_window(double* a, double* b, double* smooth, std::size_t m, int half_window,
-                               bool decreasing, std::size_t smooth_half_window, int filter_order);
+double* snip_passes_per_window(double* a, double* b, double* smooth, std::size_t m, int half_window, bool decreasing,
+                               std::size_t smooth_half_window, int filter_order);
 double* snip_passes_pipelined(double* a, double* b, std::size_t m, int half_window, int filter_order,
                               std::size_t chunk = 2048);
 

@@ -48,8 +48,8 @@ void copy(const double* from, double* to, std::size_t first, std::size_t count) 
 
 }  // namespace
 
-double* snip_passes_per_window(double* a, double* b, double* smooth, std::size_t m, int half_window,
-                               bool decreasing, std::size_t smooth_half_window, int filter_order) {
+double* snip_passes_per_window(double* a, double* b, double* smooth, std::size_t m, int half_window, bool decreasing,
+                               std::size_t smooth_half_window, int filter_order) {
   double* cur = a;
   double* next = b;
   SnipPass pass;
@@ -94,7 +94,7 @@ double* snip_passes_pipelined(double* a, double* b, std::size_t m, int half_wind
       // Position j needs pass p-1 at j + k.
       const std::size_t limit = available > k ? std::min(available - k, m - k) : 0;
       if (!started[p]) {
-        if (limit <= k) break;  // neither this pass nor any later one can move yet
+        if (limit <= k) break;                     // neither this pass nor any later one can move yet
         copy(buf[(p - 1) % 2], buf[p % 2], 0, k);  // left edge keeps pass p-1's values
         started[p] = 1;
         frontier[p] = k;

@@ -18,8 +18,8 @@ constexpr std::string_view kStage = "snip window search";
 // Moving min (Take = less) or max over [i-h, i+h] with scipy.ndimage's 'reflect' edges
 // (d c b a | a b c d | d c b a), by van Herk / Gil-Werman: O(N) whatever h is.
 template <class Take>
-void moving_extremum(const std::vector<double>& v, std::size_t h, std::vector<double>& out,
-                     std::vector<double>& ext, std::vector<double>& pre, std::vector<double>& suf, Take take) {
+void moving_extremum(const std::vector<double>& v, std::size_t h, std::vector<double>& out, std::vector<double>& ext,
+                     std::vector<double>& pre, std::vector<double>& suf, Take take) {
   const std::size_t n = v.size();
   const std::size_t w = 2 * h + 1;
   const std::size_t len = n + 2 * h;
@@ -37,8 +37,7 @@ void moving_extremum(const std::vector<double>& v, std::size_t h, std::vector<do
   pre.resize(len);
   suf.resize(len);
   for (std::size_t i = 0; i < len; ++i) pre[i] = (i % w == 0) ? ext[i] : take(pre[i - 1], ext[i]);
-  for (std::size_t i = len; i-- > 0;)
-    suf[i] = (i % w == w - 1 || i == len - 1) ? ext[i] : take(suf[i + 1], ext[i]);
+  for (std::size_t i = len; i-- > 0;) suf[i] = (i % w == w - 1 || i == len - 1) ? ext[i] : take(suf[i + 1], ext[i]);
   out.resize(n);
   for (std::size_t i = 0; i < n; ++i) out[i] = take(suf[i], pre[i + w - 1]);
 }
@@ -82,9 +81,9 @@ Result<int> optimize_half_window(std::span<const double> y, const WindowSearchPa
   const auto n = y.size();
   const auto limit = static_cast<int>((n - 1) / 2);
   if (params.max_half_window < 0 || params.max_half_window > limit)
-    return detail::bad_parameter(kStage, "max_half_window",
-                                 fmt::format("must be in [0, (N-1)/2 = {}] for {} points, got {}", limit, n,
-                                             params.max_half_window));
+    return detail::bad_parameter(
+        kStage, "max_half_window",
+        fmt::format("must be in [0, (N-1)/2 = {}] for {} points, got {}", limit, n, params.max_half_window));
   const int max_hw = params.max_half_window > 0 ? params.max_half_window : limit;
   const int min_hw = params.min_half_window;
 

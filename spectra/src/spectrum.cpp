@@ -22,15 +22,13 @@ std::optional<XUnit> parse_x_unit(std::string_view text) {
   for (char c : text) t += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (t == "pixel" || t == "pixels" || t == "px" || t == "index") return XUnit::pixel;
   if (t == "nm" || t == "nanometers" || t == "nanometres" || t == "wavelength") return XUnit::wavelength_nm;
-  if (t == "cm-1" || t == "1/cm" || t == "cm^-1" || t == "cm⁻¹" || t == "wavenumber" ||
-      t == "wavenumbers" || t == "raman shift" || t == "raman_shift")
+  if (t == "cm-1" || t == "1/cm" || t == "cm^-1" || t == "cm⁻¹" || t == "wavenumber" || t == "wavenumbers" ||
+      t == "raman shift" || t == "raman_shift")
     return XUnit::raman_shift_cm1;
   return std::nullopt;
 }
 
-double raman_shift_cm1(double wavelength_nm, double excitation_nm) {
-  return 1e7 / excitation_nm - 1e7 / wavelength_nm;
-}
+double raman_shift_cm1(double wavelength_nm, double excitation_nm) { return 1e7 / excitation_nm - 1e7 / wavelength_nm; }
 
 double wavelength_nm(double raman_shift_cm1, double excitation_nm) {
   return 1e7 / (1e7 / excitation_nm - raman_shift_cm1);
@@ -45,20 +43,18 @@ double evaluate_polynomial(std::span<const double> coeffs, double x) {
 Result<void> validate(const Spectrum& s, std::string_view what) {
   if (s.y.empty()) return fail(Errc::invalid_argument, fmt::format("{}: spectrum has no points", what));
   if (s.x.size() != s.y.size())
-    return fail(Errc::invalid_argument,
-                fmt::format("{}: x has {} points but y has {}", what, s.x.size(), s.y.size()));
+    return fail(Errc::invalid_argument, fmt::format("{}: x has {} points but y has {}", what, s.x.size(), s.y.size()));
   for (std::size_t i = 0; i < s.y.size(); ++i) {
     if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]))
-      return fail(Errc::invalid_argument, fmt::format("{}: point {} is not finite (x={}, y={})", what, i,
-                                                      s.x[i], s.y[i]));
+      return fail(Errc::invalid_argument,
+                  fmt::format("{}: point {} is not finite (x={}, y={})", what, i, s.x[i], s.y[i]));
   }
   if (s.x.size() > 1) {
     const bool ascending = s.x[1] > s.x[0];
     for (std::size_t i = 1; i < s.x.size(); ++i) {
       if (ascending ? !(s.x[i] > s.x[i - 1]) : !(s.x[i] < s.x[i - 1]))
-        return fail(Errc::invalid_argument,
-                    fmt::format("{}: x is not strictly monotonic at point {} ({} after {})", what, i, s.x[i],
-                                s.x[i - 1]));
+        return fail(Errc::invalid_argument, fmt::format("{}: x is not strictly monotonic at point {} ({} after {})",
+                                                        what, i, s.x[i], s.x[i - 1]));
     }
   }
   return {};

@@ -15,12 +15,11 @@ namespace ramanbench::spectra::detail {
 Result<void> check_finite(std::string_view stage, std::string_view array, std::span<const double> values);
 
 // At least `min_points` points in `array`.
-Result<void> check_min_size(std::string_view stage, std::string_view array, std::size_t size,
-                            std::size_t min_points);
+Result<void> check_min_size(std::string_view stage, std::string_view array, std::size_t size, std::size_t min_points);
 
 // Same number of points in two arrays; the message names both lengths.
-Result<void> check_same_size(std::string_view stage, std::string_view a, std::size_t size_a,
-                             std::string_view b, std::size_t size_b);
+Result<void> check_same_size(std::string_view stage, std::string_view a, std::size_t size_a, std::string_view b,
+                             std::size_t size_b);
 
 // Strictly increasing or strictly decreasing x, checked after check_finite.
 Result<void> check_monotonic(std::string_view stage, std::string_view array, std::span<const double> x);

@@ -22,7 +22,7 @@ std::string jcamp_label(std::string_view line) {
 
 bool is_jcamp_label(std::string_view line) {
   if (!line.starts_with("##") || line.find('=') == std::string_view::npos) return false;
-  static constexpr std::array<std::string_view, 8> kLabels = {"TITLE",  "JCAMPDX",   "XYDATA",  "XYPOINTS",
+  static constexpr std::array<std::string_view, 8> kLabels = {"TITLE",     "JCAMPDX", "XYDATA",   "XYPOINTS",
                                                               "PEAKTABLE", "NTUPLES", "DATATYPE", "JCAMPCS"};
   const std::string label = jcamp_label(line);
   for (auto l : kLabels)
@@ -49,8 +49,7 @@ constexpr std::array<std::string_view, 2> kBwtekY = {"Dark Subtracted #1", "Raw 
 
 std::string flavour_name(Flavour f, Delimiter d) {
   switch (f) {
-    case Flavour::generic:
-      return d == Delimiter::tab ? "tsv" : d == Delimiter::whitespace ? "whitespace" : "csv";
+    case Flavour::generic: return d == Delimiter::tab ? "tsv" : d == Delimiter::whitespace ? "whitespace" : "csv";
     case Flavour::ramanbench: return "ramanbench";
     case Flavour::rruff: return "rruff";
     case Flavour::enlighten: return "enlighten";

@@ -13,8 +13,20 @@
 namespace ramanbench::spectra::text {
 namespace {
 
-enum class Target { title, sample, model, serial, integration, accumulations, excitation, power, temperature,
-                    timestamp, x_unit, y_label };
+enum class Target {
+  title,
+  sample,
+  model,
+  serial,
+  integration,
+  accumulations,
+  excitation,
+  power,
+  temperature,
+  timestamp,
+  x_unit,
+  y_label
+};
 
 struct Rule {
   std::string_view key;  // normalised: lower case, '_' as blank, single blanks
@@ -31,30 +43,57 @@ constexpr Rule only(std::string_view key, Target t, Flavour f, double ms_per_uni
 // The spellings found in the files we read plus our own field names; units in a key name
 // ("(s)", "(ms)") give the scale of a bare number.
 constexpr std::array kRules = {
-    Rule{"title", Target::title}, only("label", Target::title, Flavour::enlighten),
-    Rule{"sample", Target::sample}, Rule{"sample name", Target::sample}, Rule{"substance", Target::sample},
+    Rule{"title", Target::title},
+    only("label", Target::title, Flavour::enlighten),
+    Rule{"sample", Target::sample},
+    Rule{"sample name", Target::sample},
+    Rule{"substance", Target::sample},
     only("names", Target::sample, Flavour::rruff),
-    Rule{"model", Target::model}, Rule{"model name", Target::model}, Rule{"instrument model", Target::model},
-    Rule{"instrument", Target::model}, Rule{"spectrometer", Target::model},
-    Rule{"serial", Target::serial}, Rule{"serial number", Target::serial}, Rule{"instrument serial", Target::serial},
-    Rule{"integration ms", Target::integration}, Rule{"integration time", Target::integration},
-    Rule{"integration time (ms)", Target::integration}, Rule{"integration time ms", Target::integration},
-    Rule{"intigration times(ms)", Target::integration}, Rule{"integration times(ms)", Target::integration},
-    Rule{"integration time (s)", Target::integration, 1000}, Rule{"acq. time (s)", Target::integration, 1000},
-    only("exposure", Target::integration, Flavour::jasco, 1000), Rule{"exposure time (s)", Target::integration, 1000},
-    Rule{"accumulations", Target::accumulations}, Rule{"accumulation", Target::accumulations},
-    Rule{"average number", Target::accumulations}, Rule{"scan averaging", Target::accumulations},
-    Rule{"excitation nm", Target::excitation}, Rule{"excitation wavelength", Target::excitation},
-    Rule{"laser wavelength", Target::excitation}, Rule{"laser wavelength (nm)", Target::excitation},
-    Rule{"laser (nm)", Target::excitation}, Rule{"laser", Target::excitation},
-    Rule{"laser power mw", Target::power}, Rule{"laser power", Target::power}, Rule{"laser power (mw)", Target::power},
-    Rule{"detector temperature c", Target::temperature}, Rule{"detector temperature", Target::temperature},
-    Rule{"detector temperature (°c)", Target::temperature}, Rule{"ccd temperature", Target::temperature},
+    Rule{"model", Target::model},
+    Rule{"model name", Target::model},
+    Rule{"instrument model", Target::model},
+    Rule{"instrument", Target::model},
+    Rule{"spectrometer", Target::model},
+    Rule{"serial", Target::serial},
+    Rule{"serial number", Target::serial},
+    Rule{"instrument serial", Target::serial},
+    Rule{"integration ms", Target::integration},
+    Rule{"integration time", Target::integration},
+    Rule{"integration time (ms)", Target::integration},
+    Rule{"integration time ms", Target::integration},
+    Rule{"intigration times(ms)", Target::integration},
+    Rule{"integration times(ms)", Target::integration},
+    Rule{"integration time (s)", Target::integration, 1000},
+    Rule{"acq. time (s)", Target::integration, 1000},
+    only("exposure", Target::integration, Flavour::jasco, 1000),
+    Rule{"exposure time (s)", Target::integration, 1000},
+    Rule{"accumulations", Target::accumulations},
+    Rule{"accumulation", Target::accumulations},
+    Rule{"average number", Target::accumulations},
+    Rule{"scan averaging", Target::accumulations},
+    Rule{"excitation nm", Target::excitation},
+    Rule{"excitation wavelength", Target::excitation},
+    Rule{"laser wavelength", Target::excitation},
+    Rule{"laser wavelength (nm)", Target::excitation},
+    Rule{"laser (nm)", Target::excitation},
+    Rule{"laser", Target::excitation},
+    Rule{"laser power mw", Target::power},
+    Rule{"laser power", Target::power},
+    Rule{"laser power (mw)", Target::power},
+    Rule{"detector temperature c", Target::temperature},
+    Rule{"detector temperature", Target::temperature},
+    Rule{"detector temperature (°c)", Target::temperature},
+    Rule{"ccd temperature", Target::temperature},
     only("temperature", Target::temperature, Flavour::enlighten),  // elsewhere it may be the sample's
-    Rule{"timestamp utc", Target::timestamp}, Rule{"timestamp", Target::timestamp}, Rule{"date", Target::timestamp},
-    Rule{"acquired", Target::timestamp}, Rule{"date time", Target::timestamp},
-    Rule{"x unit", Target::x_unit}, Rule{"xunits", Target::x_unit},
-    Rule{"y label", Target::y_label}, Rule{"yunits", Target::y_label},
+    Rule{"timestamp utc", Target::timestamp},
+    Rule{"timestamp", Target::timestamp},
+    Rule{"date", Target::timestamp},
+    Rule{"acquired", Target::timestamp},
+    Rule{"date time", Target::timestamp},
+    Rule{"x unit", Target::x_unit},
+    Rule{"xunits", Target::x_unit},
+    Rule{"y label", Target::y_label},
+    Rule{"yunits", Target::y_label},
 };
 
 std::string normalise_key(std::string_view key) {
@@ -107,12 +146,18 @@ bool apply_rule(const Rule& r, std::string_view value, bool decimal_comma, Spect
     case Target::integration: {
       if (!q || q->value < 0) return false;
       double scale = 0;
-      if (q->unit.empty()) scale = r.ms_per_unit;
-      else if (is_one_of(q->unit, {"ms", "msec"})) scale = 1;
-      else if (is_one_of(q->unit, {"s", "sec", "secs", "second", "seconds"})) scale = 1000;
-      else if (is_one_of(q->unit, {"min", "minutes"})) scale = 60000;
-      else if (is_one_of(q->unit, {"us", "µs"})) scale = 1e-3;
-      else return false;
+      if (q->unit.empty())
+        scale = r.ms_per_unit;
+      else if (is_one_of(q->unit, {"ms", "msec"}))
+        scale = 1;
+      else if (is_one_of(q->unit, {"s", "sec", "secs", "second", "seconds"}))
+        scale = 1000;
+      else if (is_one_of(q->unit, {"min", "minutes"}))
+        scale = 60000;
+      else if (is_one_of(q->unit, {"us", "µs"}))
+        scale = 1e-3;
+      else
+        return false;
       if (!std::isfinite(q->value * scale)) return false;
       m.integration_time = Milliseconds(q->value * scale);
       return true;
@@ -153,8 +198,8 @@ std::optional<std::string> jasco_timestamp(std::string_view date, std::string_vi
       !all_digits(date.substr(3, 2)) || !all_digits(date.substr(6, 2)))
     return std::nullopt;
   const int yy = (date[0] - '0') * 10 + (date[1] - '0');
-  auto ts = normalise_timestamp(fmt::format("{}-{}-{} {}", yy < 70 ? 2000 + yy : 1900 + yy, date.substr(3, 2),
-                                            date.substr(6, 2), time));
+  auto ts = normalise_timestamp(
+      fmt::format("{}-{}-{} {}", yy < 70 ? 2000 + yy : 1900 + yy, date.substr(3, 2), date.substr(6, 2), time));
   return ts;
 }
 

@@ -97,9 +97,9 @@ Result<Spectrum> parse_text(std::string_view text_in, std::string_view what, con
     lines.push_back(t.row_lines[r]);
   }
   if (s.size() < 2)
-    return fail(Errc::parse_error, fmt::format("{}:{}: fewer than two rows have both {} and {}", what,
-                                               t.row_lines.front(), text::column_label(t, *xc),
-                                               text::column_label(t, *yc)));
+    return fail(Errc::parse_error,
+                fmt::format("{}:{}: fewer than two rows have both {} and {}", what, t.row_lines.front(),
+                            text::column_label(t, *xc), text::column_label(t, *yc)));
   if (auto r = check_monotonic(s, lines, what); !r) return tl::unexpected(r.error());
 
   s.x_unit = text::unit_from_column_name(x_name).value_or(XUnit::raman_shift_cm1);

@@ -85,7 +85,8 @@ class TableParser {
 
   // The names of a header line split with `d`, when they are as many as the columns and none
   // is a number.
-  bool column_names_of(const PendingLine& p, Delimiter d, std::size_t columns, std::vector<std::string_view>& names) const {
+  bool column_names_of(const PendingLine& p, Delimiter d, std::size_t columns,
+                       std::vector<std::string_view>& names) const {
     split_cells(p.text, d, names);
     bool ok = names.size() == columns;
     bool any_name = false;
@@ -114,7 +115,8 @@ class TableParser {
       // names, or spaces between them above tab-separated rows.
       for (Delimiter d : {Delimiter::comma, Delimiter::semicolon, Delimiter::tab})
         if (!ok && d != out_.syntax.delimiter) ok = column_names_of(p, d, columns, names);
-      if (!ok && out_.syntax.delimiter == Delimiter::tab) ok = column_names_of(p, Delimiter::whitespace, columns, names);
+      if (!ok && out_.syntax.delimiter == Delimiter::tab)
+        ok = column_names_of(p, Delimiter::whitespace, columns, names);
       if (ok) {
         names_at = pending_.size() - 1;
         out_.names_line = p.line;
@@ -125,8 +127,10 @@ class TableParser {
     for (std::size_t i = 0; i < pending_.size(); ++i) {
       if (i == names_at) continue;
       PendingLine& p = pending_[i];
-      if (p.kind == PendingLine::Kind::field) add_field(std::move(p.field), p.line);
-      else if (p.kind == PendingLine::Kind::raw) add_field(split_header_line(p.text, out_.syntax.delimiter), p.line);
+      if (p.kind == PendingLine::Kind::field)
+        add_field(std::move(p.field), p.line);
+      else if (p.kind == PendingLine::Kind::raw)
+        add_field(split_header_line(p.text, out_.syntax.delimiter), p.line);
       // Comment lines that are not key/value pairs are prose for people.
     }
     pending_.clear();
@@ -136,8 +140,8 @@ class TableParser {
     out_.syntax = detect_syntax(t);
     split_cells(t, out_.syntax.delimiter, cells_);
     if (cells_.size() < 2)
-      return error(line.number, fmt::format("only one column ('{}'); a spectrum needs at least two (x and y)",
-                                            excerpt(t)));
+      return error(line.number,
+                   fmt::format("only one column ('{}'); a spectrum needs at least two (x and y)", excerpt(t)));
     columns_ = cells_.size();
     first_row_line_ = line.number;
     resolve_header(columns_);
@@ -150,8 +154,10 @@ class TableParser {
     if (t.empty()) return {};
     if (is_comment(t, out_.syntax.delimiter == Delimiter::semicolon)) {
       const std::string_view body = comment_body(t, out_.flavour);
-      if (is_end_marker(out_.flavour, body)) state_ = State::ended;
-      else if (opens_trailer(out_.flavour, t)) state_ = State::trailer;
+      if (is_end_marker(out_.flavour, body))
+        state_ = State::ended;
+      else if (opens_trailer(out_.flavour, t))
+        state_ = State::trailer;
       return {};
     }
     if (!starts_with_number(t))
@@ -191,8 +197,7 @@ class TableParser {
 
   Result<void> finish(std::size_t last_line) {
     TextTable& t = out_.table;
-    if (state_ == State::header)
-      return error(last_line, "no data rows (expected rows of two or more numbers)");
+    if (state_ == State::header) return error(last_line, "no data rows (expected rows of two or more numbers)");
     if (t.row_lines.size() < 2)
       return error(first_row_line_, "only one data row; a spectrum needs at least two points");
     if (requires_end_marker(out_.flavour) && state_ != State::ended)

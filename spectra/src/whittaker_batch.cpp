@@ -61,8 +61,16 @@ class PolishQueue {
  public:
   // `arena`: 6 arrays of padded(n * lanes) doubles owned by the caller.
   PolishQueue(std::size_t n, std::size_t lanes, const detail::LaneKernels& k, detail::PenaltyRows pen, double* arena)
-      : n_(n), lanes_(lanes), stride_(detail::padded(n * lanes)), k_(k), pen_(pen), arena_(arena), spectrum_(lanes),
-        solves_(lanes), history_(lanes), converged_(lanes) {}
+      : n_(n),
+        lanes_(lanes),
+        stride_(detail::padded(n * lanes)),
+        k_(k),
+        pen_(pen),
+        arena_(arena),
+        spectrum_(lanes),
+        solves_(lanes),
+        history_(lanes),
+        converged_(lanes) {}
 
   // Copies lane `j` of the interleaved weights (stride `stride`) and the spectrum itself.
   void push(std::size_t spectrum, const double* w, std::size_t j, std::size_t stride, std::span<const double> y,
@@ -119,9 +127,14 @@ class PolishQueue {
 class LaneBatch {
  public:
   LaneBatch(std::span<const std::span<const double>> ys, const Config& cfg, const LaneKernels& k)
-      : ys_(ys), cfg_(cfg), k_(k), n_(ys.front().size()), lanes_(k.batch_lanes),
+      : ys_(ys),
+        cfg_(cfg),
+        k_(k),
+        n_(ys.front().size()),
+        lanes_(k.batch_lanes),
         penalty_(detail::difference_penalty(n_, 2, cfg.it.lam)),
-        pen_{penalty_.band(0), penalty_.band(1), penalty_.band(2)}, lane_(lanes_),
+        pen_{penalty_.band(0), penalty_.band(1), penalty_.band(2)},
+        lane_(lanes_),
         arena_(new double[12 * detail::padded(n_ * lanes_)]),
         polish_(n_, lanes_, k, pen_, arena_.get() + 6 * detail::padded(n_ * lanes_)) {
     double* a = arena_.get();
@@ -348,16 +361,23 @@ Result<std::vector<BaselineResult>> run_batch(std::span<const std::span<const do
 
 Result<std::vector<BaselineResult>> asls_batch(std::span<const std::span<const double>> ys, const AslsParams& params) {
   if (auto ok = detail::validate_open_unit(params.p, "p"); !ok) return tl::unexpected(ok.error());
-  return run_batch(ys, {Kind::asls, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity}, params.p});
+  return run_batch(ys, {Kind::asls,
+                        {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity},
+                        params.p});
 }
 
-Result<std::vector<BaselineResult>> arpls_batch(std::span<const std::span<const double>> ys, const ArplsParams& params) {
-  return run_batch(ys, {Kind::arpls, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity}, 0});
+Result<std::vector<BaselineResult>> arpls_batch(std::span<const std::span<const double>> ys,
+                                                const ArplsParams& params) {
+  return run_batch(
+      ys,
+      {Kind::arpls, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity}, 0});
 }
 
 Result<std::vector<BaselineResult>> airpls_batch(std::span<const std::span<const double>> ys,
                                                  const AirplsParams& params) {
-  return run_batch(ys, {Kind::airpls, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity}, 0});
+  return run_batch(
+      ys,
+      {Kind::airpls, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity}, 0});
 }
 
 }  // namespace ramanbench::spectra

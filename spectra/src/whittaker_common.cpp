@@ -25,8 +25,8 @@ Result<void> validate(std::span<const double> y, const IterationParams& p, std::
   if (!(p.tol > 0)) return fail(Errc::invalid_argument, fmt::format("tol: must be > 0, got {}", p.tol));
   const std::size_t need = static_cast<std::size_t>(p.diff_order) + 1;
   if (y.size() < need) {
-    return fail(Errc::invalid_argument, fmt::format("{}: {} points, diff_order {} needs at least {}", what, y.size(),
-                                                    p.diff_order, need));
+    return fail(Errc::invalid_argument,
+                fmt::format("{}: {} points, diff_order {} needs at least {}", what, y.size(), p.diff_order, need));
   }
   // A branch-free scan of the exponent bits first (it vectorises); the index only on failure.
   constexpr std::uint64_t exponent = 0x7ff0000000000000ULL;
@@ -34,7 +34,8 @@ Result<void> validate(std::span<const double> y, const IterationParams& p, std::
   for (double v : y) bad |= static_cast<std::uint64_t>((std::bit_cast<std::uint64_t>(v) & exponent) == exponent);
   if (bad != 0) {
     for (std::size_t i = 0; i < y.size(); ++i) {
-      if (!std::isfinite(y[i])) return fail(Errc::invalid_argument, fmt::format("{}[{}]: not finite ({})", what, i, y[i]));
+      if (!std::isfinite(y[i]))
+        return fail(Errc::invalid_argument, fmt::format("{}[{}]: not finite ({})", what, i, y[i]));
     }
   }
   if (!backend_available(p.backend)) {
@@ -44,7 +45,8 @@ Result<void> validate(std::span<const double> y, const IterationParams& p, std::
 }
 
 Result<void> validate_open_unit(double value, std::string_view name) {
-  if (!(value > 0 && value < 1)) return fail(Errc::invalid_argument, fmt::format("{}: must be in (0, 1), got {}", name, value));
+  if (!(value > 0 && value < 1))
+    return fail(Errc::invalid_argument, fmt::format("{}: must be in (0, 1), got {}", name, value));
   return {};
 }
 
@@ -197,8 +199,7 @@ SumPair SingleRun::weights_asls(double p) {
   k.weights_asls(y_, z_, w_, w_next_, s.vec_rows, W, p, d, o);
   double dt = 0, ot = 0;
   const std::size_t t = s.tail_at;
-  scalar_kernels().weights_asls(y_ + t, z_ + t, w_ + t, w_next_ + t, n_ - t, 1, p,
-                                &dt, &ot);
+  scalar_kernels().weights_asls(y_ + t, z_ + t, w_ + t, w_next_ + t, n_ - t, 1, p, &dt, &ot);
   return add_lanes(d, o, W, dt, ot);
 }
 
@@ -215,8 +216,7 @@ SumPair SingleRun::weights_logistic(double offset, double scale) {
   k.weights_logistic(y_, z_, w_, w_next_, s.vec_rows, W, off, sc, d, o);
   double dt = 0, ot = 0;
   const std::size_t t = s.tail_at;
-  scalar_kernels().weights_logistic(y_ + t, z_ + t, w_ + t, w_next_ + t, n_ - t,
-                                    1, &offset, &scale, &dt, &ot);
+  scalar_kernels().weights_logistic(y_ + t, z_ + t, w_ + t, w_next_ + t, n_ - t, 1, &offset, &scale, &dt, &ot);
   return add_lanes(d, o, W, dt, ot);
 }
 
@@ -231,8 +231,7 @@ SumPair SingleRun::weights_airpls(double scale) {
   k.weights_airpls(y_, z_, w_, w_next_, s.vec_rows, W, sc, d, o);
   double dt = 0, ot = 0;
   const std::size_t t = s.tail_at;
-  scalar_kernels().weights_airpls(y_ + t, z_ + t, w_ + t, w_next_ + t, n_ - t, 1,
-                                  &scale, &dt, &ot);
+  scalar_kernels().weights_airpls(y_ + t, z_ + t, w_ + t, w_next_ + t, n_ - t, 1, &scale, &dt, &ot);
   return add_lanes(d, o, W, dt, ot);
 }
 

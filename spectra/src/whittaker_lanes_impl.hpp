@@ -77,8 +77,8 @@ void stats_columns(const double* y, const double* z, std::size_t rows, std::size
 }
 
 template <class V>
-void neg_stats(const double* y, const double* z, std::size_t rows, std::size_t lanes, double* count,
-               double* sum_neg, double* sum_all) {
+void neg_stats(const double* y, const double* z, std::size_t rows, std::size_t lanes, double* count, double* sum_neg,
+               double* sum_all) {
   stats_columns<V>(y, z, rows, lanes, nullptr, count, sum_neg, nullptr, sum_all);
 }
 
@@ -131,8 +131,8 @@ struct AslsStep {
 };
 
 template <class V>
-void weights_asls(const double* y, const double* z, const double* w, double* w_new, std::size_t rows,
-                  std::size_t lanes, double p, double* diff_sq, double* old_sq) {
+void weights_asls(const double* y, const double* z, const double* w, double* w_new, std::size_t rows, std::size_t lanes,
+                  double p, double* diff_sq, double* old_sq) {
   const AslsStep<V> step{y, z, w, w_new, V::set1(p), V::set1(1.0 - p)};
   for (std::size_t c = 0; c < lanes; c += V::width) weight_columns<V>(rows, lanes, c, diff_sq, old_sq, step);
 }
@@ -157,8 +157,7 @@ struct LogisticStep {
 
 template <class V>
 void weights_logistic(const double* y, const double* z, const double* w, double* w_new, std::size_t rows,
-                      std::size_t lanes, const double* offset, const double* scale, double* diff_sq,
-                      double* old_sq) {
+                      std::size_t lanes, const double* offset, const double* scale, double* diff_sq, double* old_sq) {
   for (std::size_t c = 0; c < lanes; c += V::width) {
     const LogisticStep<V> step{y, z, w, w_new, V::load(offset + c), V::load(scale + c)};
     weight_columns<V>(rows, lanes, c, diff_sq, old_sq, step);

@@ -30,8 +30,8 @@ Error not_positive_definite(std::string_view method) {
 // The returned baseline. The fast solvers agree with LAPACK's rounding to ~1e-8 of the
 // range on the worst-conditioned systems; repeating only the last solve in LAPACK order
 // (with the weights it used) gives pybaselines' bits at the price of one sequential solve.
-Result<BaselineResult> finish(SingleRun& run, std::span<const double> w_used, int solves,
-                              std::vector<double> history, bool converged, double lam, const Fidelity& fidelity) {
+Result<BaselineResult> finish(SingleRun& run, std::span<const double> w_used, int solves, std::vector<double> history,
+                              bool converged, double lam, const Fidelity& fidelity) {
   if (run.numpy_order() || !fidelity.lapack_final_solve) {
     return make_result(run.baseline(), solves, std::move(history), converged, lam);
   }
@@ -202,7 +202,6 @@ Result<AsplsFit> run_aspls(std::span<const double> y, const AsplsParams& params)
 }
 
 }  // namespace
-
 
 Result<BaselineResult> asls(std::span<const double> y, const AslsParams& params) {
   auto r = run_asls(y, params);

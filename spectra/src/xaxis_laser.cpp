@@ -17,10 +17,10 @@ Result<LaserCalibration> calibrate_laser_wavelength(std::span<const double> wave
     return fail(Errc::invalid_argument, fmt::format("counts: {} values for a wavelength axis of {} (need >= 8)",
                                                     counts.size(), wavelength_nm.size()));
   if (!(nominal_laser_nm > 100 && nominal_laser_nm < 3000))
-    return fail(Errc::invalid_argument, fmt::format("nominal_laser_nm: {} is not a laser wavelength", nominal_laser_nm));
+    return fail(Errc::invalid_argument,
+                fmt::format("nominal_laser_nm: {} is not a laser wavelength", nominal_laser_nm));
   if (standard.bands.empty()) return fail(Errc::invalid_argument, "standard: has no bands");
-  if (!(options.search_half_width_cm1 > 0))
-    return fail(Errc::invalid_argument, "search_half_width_cm1: must be > 0");
+  if (!(options.search_half_width_cm1 > 0)) return fail(Errc::invalid_argument, "search_half_width_cm1: must be > 0");
   const double ref = standard.primary_band().shift_cm1;
 
   // Search on the nominal shift axis: the laser error moves the band by a few cm-1 at most.
@@ -55,8 +55,9 @@ Result<Spectrum> apply_x_calibration(const Spectrum& s, const XAxisCalibration& 
   u.reserve(s.size());
   if (cal.axis_unit == XUnit::pixel) {
     if (s.x_unit != XUnit::pixel)
-      return fail(Errc::invalid_argument, fmt::format("spectrum: the calibration maps pixels but the spectrum axis is {}",
-                                                      to_string(s.x_unit)));
+      return fail(
+          Errc::invalid_argument,
+          fmt::format("spectrum: the calibration maps pixels but the spectrum axis is {}", to_string(s.x_unit)));
     u = s.x;
   } else if (cal.axis_unit == XUnit::wavelength_nm) {
     if (s.x_unit == XUnit::wavelength_nm) {
@@ -77,8 +78,8 @@ Result<Spectrum> apply_x_calibration(const Spectrum& s, const XAxisCalibration& 
   out.x_unit = XUnit::raman_shift_cm1;
   out.meta.excitation_nm = cal.laser_nm;
   if (cal.axis_unit == XUnit::pixel) out.meta.wavelength_coeffs = cal.axis_to_nm.raw_coefficients();
-  out.meta.processing.push_back(fmt::format("x_calibration(order={}, laser_nm={:.4f})", cal.axis_to_nm.order(),
-                                            cal.laser_nm));
+  out.meta.processing.push_back(
+      fmt::format("x_calibration(order={}, laser_nm={:.4f})", cal.axis_to_nm.order(), cal.laser_nm));
   return out;
 }
 

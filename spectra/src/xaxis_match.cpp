@@ -9,7 +9,6 @@
 
 namespace ramanbench::spectra::xcal_detail {
 
-
 double robust_sigma(const std::vector<double>& v) {
   if (v.size() < 2) return 0;
   const double m = median(v);
@@ -65,8 +64,8 @@ std::vector<Reference> profile_references(std::span<const EmissionLine> unsorted
   return out;
 }
 
-double best_offset(std::span<const double> predicted, std::span<const double> weights,
-                   std::span<const Reference> refs, double max_offset, double sigma) {
+double best_offset(std::span<const double> predicted, std::span<const double> weights, std::span<const Reference> refs,
+                   double max_offset, double sigma) {
   if (refs.empty() || !(sigma > 0) || !(max_offset > 0)) return 0;
   double imax = 0;
   for (const auto& r : refs) imax = std::max(imax, r.intensity);

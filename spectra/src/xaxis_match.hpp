@@ -24,12 +24,13 @@ double robust_sigma(const std::vector<double>& v);
 // measured FWHM and its peaks located like measured ones. Lines closer than the resolution then
 // give the blended peak a real spectrum would show instead of positions no peak has. A peak
 // displaced from its strongest contributing line by more than `blend_shift` x FWHM is flagged.
-std::vector<Reference> profile_references(std::span<const EmissionLine> lines, double fwhm, double blend_shift);  // any order
+std::vector<Reference> profile_references(std::span<const EmissionLine> lines, double fwhm,
+                                          double blend_shift);  // any order
 
 // The constant shift (within +-max_offset) that best lays the predicted peak positions on the
 // references: a kernel score sum_p w_p max_r K(p + d - r) weighted by reference intensity.
-double best_offset(std::span<const double> predicted, std::span<const double> weights,
-                   std::span<const Reference> refs, double max_offset, double sigma);
+double best_offset(std::span<const double> predicted, std::span<const double> weights, std::span<const Reference> refs,
+                   double max_offset, double sigma);
 
 // For each predicted position, the index of the nearest reference within `tol`, or -1. A
 // reference claimed by several peaks goes to the nearest one. `refs` ascending by position.

@@ -78,8 +78,7 @@ AxisPolynomial AxisPolynomial::identity() {
 
 Result<AxisPolynomial> fit_axis_polynomial(std::span<const double> u, std::span<const double> v, int order,
                                            std::span<const double> weights) {
-  if (order < 0 || order > 9)
-    return fail(Errc::invalid_argument, fmt::format("order: must be 0..9, got {}", order));
+  if (order < 0 || order > 9) return fail(Errc::invalid_argument, fmt::format("order: must be 0..9, got {}", order));
   if (u.size() != v.size())
     return fail(Errc::invalid_argument, fmt::format("u: {} values but v has {}", u.size(), v.size()));
   if (!weights.empty() && weights.size() != u.size())
@@ -88,8 +87,7 @@ Result<AxisPolynomial> fit_axis_polynomial(std::span<const double> u, std::span<
   const auto ncoef = static_cast<std::size_t>(order) + 1;
   if (n < ncoef)
     return fail(Errc::invalid_argument,
-                fmt::format("order: {} points allow at most order {}, got {}", n,
-                            static_cast<long>(n) - 1, order));
+                fmt::format("order: {} points allow at most order {}, got {}", n, static_cast<long>(n) - 1, order));
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(u[i]) || !std::isfinite(v[i]))
       return fail(Errc::invalid_argument, fmt::format("u: point {} is not finite", i));
@@ -140,7 +138,8 @@ Result<void> check_monotonic_axis(const AxisPolynomial& p, std::span<const doubl
     const double cur = p(axis[i]);
     if (!std::isfinite(cur) || (ascending ? !(cur > prev) : !(cur < prev)))
       return fail(Errc::numerical, fmt::format("{}: the calibrated axis is not strictly monotonic at point {} "
-                                               "({} after {})", what, i, cur, prev));
+                                               "({} after {})",
+                                               what, i, cur, prev));
     prev = cur;
   }
   return {};

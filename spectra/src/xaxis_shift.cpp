@@ -37,8 +37,7 @@ Result<void> validate_options(const BandMatchOptions& o) {
 }  // namespace
 
 Result<std::vector<BandMatch>> match_reference_bands(std::span<const double> shift_cm1, std::span<const double> counts,
-                                                     const ReferenceStandard& standard,
-                                                     const BandMatchOptions& o) {
+                                                     const ReferenceStandard& standard, const BandMatchOptions& o) {
   if (auto ok = validate_axis(shift_cm1, counts); !ok) return tl::unexpected(ok.error());
   if (auto ok = validate_options(o); !ok) return tl::unexpected(ok.error());
   const auto [lo, hi] = std::minmax(shift_cm1.front(), shift_cm1.back());
@@ -86,7 +85,8 @@ Result<std::vector<BandMatch>> match_reference_bands(std::span<const double> shi
     b.peak_snr = peaks[i].snr;
     out.push_back(b);
   }
-  std::sort(out.begin(), out.end(), [](const BandMatch& a, const BandMatch& b) { return a.reference_cm1 < b.reference_cm1; });
+  std::sort(out.begin(), out.end(),
+            [](const BandMatch& a, const BandMatch& b) { return a.reference_cm1 < b.reference_cm1; });
   if (out.size() < o.min_bands)
     return fail(Errc::invalid_argument, fmt::format("standard: only {} '{}' bands matched within {} cm-1, need {}",
                                                     out.size(), standard.name, o.match_tolerance_cm1, o.min_bands));
@@ -117,8 +117,8 @@ Result<ShiftCorrection> fit_shift_correction(std::span<const double> shift_cm1, 
         v.push_back(bands[i].reference_cm1 - bands[i].measured_cm1);
       }
     if (u.size() < need)
-      return fail(Errc::invalid_argument, fmt::format("order: only {} bands survive outlier rejection, need {}",
-                                                      u.size(), need));
+      return fail(Errc::invalid_argument,
+                  fmt::format("order: only {} bands survive outlier rejection, need {}", u.size(), need));
     auto p = fit_axis_polynomial(u, v, o.order);
     if (!p) return tl::unexpected(p.error());
     delta = *p;
@@ -171,13 +171,14 @@ Result<ShiftCorrection> fit_shift_correction(std::span<const double> shift_cm1, 
 Result<Spectrum> apply_shift_correction(const Spectrum& s, const ShiftCorrection& c) {
   if (auto ok = validate(s, "spectrum"); !ok) return tl::unexpected(ok.error());
   if (s.x_unit != XUnit::raman_shift_cm1)
-    return fail(Errc::invalid_argument, fmt::format("spectrum: x axis must be a Raman shift, not {}", to_string(s.x_unit)));
+    return fail(Errc::invalid_argument,
+                fmt::format("spectrum: x axis must be a Raman shift, not {}", to_string(s.x_unit)));
   Spectrum out = s;
   for (auto& x : out.x) x = c.corrected(x);
   if (auto ok = validate(out, "corrected spectrum"); !ok)
     return fail(Errc::numerical, "delta_cm1: the corrected axis is not strictly monotonic");
-  out.meta.processing.push_back(fmt::format("shift_correction(standard={}, order={}, rms_after_cm1={:.3f})",
-                                            c.standard, c.order, c.rms_after_cm1));
+  out.meta.processing.push_back(fmt::format("shift_correction(standard={}, order={}, rms_after_cm1={:.3f})", c.standard,
+                                            c.order, c.rms_after_cm1));
   return out;
 }
 

@@ -33,11 +33,13 @@ Result<void> validate_inputs(std::span<const double> axis, std::span<const doubl
       return fail(Errc::invalid_argument, fmt::format("axis: not strictly monotonic at point {}", i));
   }
   if (lines.empty()) return fail(Errc::invalid_argument, "lines: the emission line list is empty");
-  if (o.order < 0 || o.order > 9) return fail(Errc::invalid_argument, fmt::format("order: must be 0..9, got {}", o.order));
+  if (o.order < 0 || o.order > 9)
+    return fail(Errc::invalid_argument, fmt::format("order: must be 0..9, got {}", o.order));
   if (o.order == 0 && (o.max_order < 2 || o.max_order > 9))
     return fail(Errc::invalid_argument, fmt::format("max_order: must be 2..9, got {}", o.max_order));
   if (!(o.max_offset_nm >= 0) || !(o.match_tolerance_nm >= 0) || !(o.min_snr > 0) || !(o.clip_sigma > 0))
-    return fail(Errc::invalid_argument, "options: max_offset_nm, match_tolerance_nm >= 0 and min_snr, clip_sigma > 0 required");
+    return fail(Errc::invalid_argument,
+                "options: max_offset_nm, match_tolerance_nm >= 0 and min_snr, clip_sigma > 0 required");
   return {};
 }
 
@@ -189,7 +191,8 @@ Result<WavelengthCalibration> calibrate_wavelength(std::span<const double> axis,
     if (usable < o.min_lines)
       return fail(Errc::invalid_argument,
                   fmt::format("lines: only {} lines matched within {:.3f} nm (need {}); check the initial axis, "
-                              "max_offset_nm and the line list", usable, tol, o.min_lines));
+                              "max_offset_nm and the line list",
+                              usable, tol, o.min_lines));
     const int order = std::min(stage_order, static_cast<int>(usable) - 2);
     if (order < 1) continue;
     std::vector<double> delta;
@@ -206,8 +209,8 @@ Result<WavelengthCalibration> calibrate_wavelength(std::span<const double> axis,
   rematch(tol_final);
   const std::size_t usable = static_cast<std::size_t>(std::count(excluded.begin(), excluded.end(), false));
   if (usable < o.min_lines)
-    return fail(Errc::invalid_argument, fmt::format("lines: only {} lines matched within {:.3f} nm, need {}", usable,
-                                                    tol_final, o.min_lines));
+    return fail(Errc::invalid_argument,
+                fmt::format("lines: only {} lines matched within {:.3f} nm, need {}", usable, tol_final, o.min_lines));
   // The final model, too, is the initial mapping plus a fitted correction: where the lines stop,
   // a device's own curvature extrapolates better than a fresh polynomial would.
   std::vector<double> dnm;

@@ -26,7 +26,8 @@ std::vector<double> dense_smooth(const std::vector<double>& y, const std::vector
   const auto n = static_cast<Eigen::Index>(y.size());
   // D'D summed row by row of D (binomial coefficients with alternating signs).
   std::vector<long double> coef(static_cast<std::size_t>(d) + 1, 1.0L);
-  for (int a = 1; a <= d; ++a) coef[static_cast<std::size_t>(a)] = coef[static_cast<std::size_t>(a - 1)] * (d - a + 1) / a;
+  for (int a = 1; a <= d; ++a)
+    coef[static_cast<std::size_t>(a)] = coef[static_cast<std::size_t>(a - 1)] * (d - a + 1) / a;
   for (int a = 0; a <= d; ++a) {
     if ((d - a) % 2 != 0) coef[static_cast<std::size_t>(a)] = -coef[static_cast<std::size_t>(a)];
   }
@@ -34,7 +35,8 @@ std::vector<double> dense_smooth(const std::vector<double>& y, const std::vector
   for (Eigen::Index k = 0; k + d < n; ++k) {
     for (int a = 0; a <= d; ++a) {
       for (int b = 0; b <= d; ++b) {
-        A(k + a, k + b) += static_cast<long double>(lam) * coef[static_cast<std::size_t>(a)] * coef[static_cast<std::size_t>(b)];
+        A(k + a, k + b) +=
+            static_cast<long double>(lam) * coef[static_cast<std::size_t>(a)] * coef[static_cast<std::size_t>(b)];
       }
     }
   }
@@ -58,8 +60,8 @@ struct Case {
 
 std::vector<WhittakerBackend> all_backends() {
   std::vector<WhittakerBackend> out;
-  for (auto b : {WhittakerBackend::reference, WhittakerBackend::scalar, WhittakerBackend::avx2,
-                 WhittakerBackend::avx512}) {
+  for (auto b :
+       {WhittakerBackend::reference, WhittakerBackend::scalar, WhittakerBackend::avx2, WhittakerBackend::avx512}) {
     if (backend_available(b)) out.push_back(b);
   }
   return out;
@@ -70,9 +72,9 @@ std::vector<WhittakerBackend> all_backends() {
 TEST(BandedSolver, MatchesDenseEigenSolve) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const std::vector<Case> cases = {{5, 10, 0},     {9, 1e3, 1},    {40, 1e2, 1},   {130, 1e5, 1},
-                                   {131, 1e5, 2},  {160, 1e6, 2},  {257, 1e6, 3},  {300, 1e3, 1},
-                                   {511, 1e5, 2},  {777, 1e7, 1},  {1024, 1e5, 1}, {1030, 1e6, 2}};
+  const std::vector<Case> cases = {{5, 10, 0},    {9, 1e3, 1},   {40, 1e2, 1},   {130, 1e5, 1},
+                                   {131, 1e5, 2}, {160, 1e6, 2}, {257, 1e6, 3},  {300, 1e3, 1},
+                                   {511, 1e5, 2}, {777, 1e7, 1}, {1024, 1e5, 1}, {1030, 1e6, 2}};
   for (const Case& c : cases) {
     std::vector<double> y(c.n), w(c.n);
     for (std::size_t i = 0; i < c.n; ++i) {
@@ -104,7 +106,8 @@ TEST(BandedSolver, MatchesDenseEigenSolve) {
 
 TEST(BandedSolver, OtherDifferenceOrdersUseTheReference) {
   std::vector<double> y(200), w(200, 1.0);
-  for (std::size_t i = 0; i < y.size(); ++i) y[i] = std::cos(0.05 * static_cast<double>(i)) * 10 + static_cast<double>(i % 7);
+  for (std::size_t i = 0; i < y.size(); ++i)
+    y[i] = std::cos(0.05 * static_cast<double>(i)) * 10 + static_cast<double>(i % 7);
   for (int d : {1, 3}) {
     const auto expect = dense_smooth(y, w, 50.0, d);
     for (auto b : all_backends()) {

@@ -31,10 +31,10 @@ std::vector<double> synthetic(std::size_t n, unsigned seed) {
 TEST(Despike, FindsExactlyTheInjectedSpikesOnASyntheticSpectrum) {
   auto y = synthetic(1000, 42);
   const std::vector<double> clean = y;
-  y[100] += 400;                  // one pixel
-  y[450] += 900, y[451] += 600;   // two pixels
+  y[100] += 400;                                // one pixel
+  y[450] += 900, y[451] += 600;                 // two pixels
   y[700] += 250, y[701] += 500, y[702] += 300;  // three pixels
-  y[292] += 700;                  // on the rising flank of the band at 300
+  y[292] += 700;                                // on the rising flank of the band at 300
   auto r = despike_whitaker_hayes(y);
   ASSERT_TRUE(r) << r.error().what();
   const std::vector<std::size_t> expected = {100, 292, 450, 451, 700, 701, 702};

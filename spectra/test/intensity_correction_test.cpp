@@ -145,9 +145,9 @@ TEST(IntensityCorrection, InvariantToGlassScaleAndAxisDirection) {
     EXPECT_NEAR(c3->factor[i], c1->factor[i], 1e-9 * c1->factor[i]);
   }
   // The glass corrected with its own correction is the certificate, up to a scale.
-  auto own = apply_response_correction(c1->shift_cm1, std::vector<double>(glass.begin() + 17, glass.begin() + 17 +
-                                                                           static_cast<long>(c1->shift_cm1.size())),
-                                       *c1);
+  auto own = apply_response_correction(
+      c1->shift_cm1,
+      std::vector<double>(glass.begin() + 17, glass.begin() + 17 + static_cast<long>(c1->shift_cm1.size())), *c1);
   ASSERT_TRUE(own);
   const double k = (*own)[0] / s.evaluate(c1->shift_cm1[0]);
   for (std::size_t i = 0; i < own->size(); ++i) EXPECT_NEAR((*own)[i] / (k * s.evaluate(c1->shift_cm1[i])), 1, 2e-3);
@@ -200,8 +200,9 @@ TEST(IntensityCorrection, RealSrm2241GlassOnBwTek785) {
   const double rms_rel = std::sqrt(sq / static_cast<double>(xs.size()));
   std::cout << "SRM 2241 on BW785: range " << c->min_shift_cm1 << ".." << c->max_shift_cm1 << " cm-1, " << xs.size()
             << " points, corrected/certified RMS " << 100 * rms_rel << " %, worst 120 cm-1 average "
-            << 100 * worst_smooth << " % at " << worst_at << " cm-1, factor range " << *std::min_element(c->factor.begin(), c->factor.end())
-            << ".." << *std::max_element(c->factor.begin(), c->factor.end()) << "\n";
+            << 100 * worst_smooth << " % at " << worst_at << " cm-1, factor range "
+            << *std::min_element(c->factor.begin(), c->factor.end()) << ".."
+            << *std::max_element(c->factor.begin(), c->factor.end()) << "\n";
   EXPECT_LT(rms_rel, 0.03);
   EXPECT_LT(worst_smooth, 0.015);  // the red end: 10x fewer counts, so noisier averages
   // Outside the correction's range is an error that names the parameter.
@@ -292,11 +293,14 @@ TEST(IntensityCorrection, BadInput) {
   // Malformed asset text.
   EXPECT_FALSE(parse_intensity_standards("{", "t"));
   EXPECT_FALSE(parse_intensity_standards(R"({"standards":[{"id":"x","model":"spline","excitation_nm":785,
-      "raman_shift_cm1":[1,2],"params":{}}]})", "t"));
+      "raman_shift_cm1":[1,2],"params":{}}]})",
+                                         "t"));
   EXPECT_FALSE(parse_intensity_standards(R"({"standards":[{"id":"x","model":"polynomial","excitation_nm":785,
-      "raman_shift_cm1":[3,2],"params":{"A0":1}}]})", "t"));
+      "raman_shift_cm1":[3,2],"params":{"A0":1}}]})",
+                                         "t"));
   EXPECT_FALSE(parse_intensity_standards(R"({"standards":[{"id":"x","model":"polynomial","excitation_nm":785,
-      "raman_shift_cm1":[1,2],"params":{"A0":1,"A2":3}}]})", "t"));
+      "raman_shift_cm1":[1,2],"params":{"A0":1,"A2":3}}]})",
+                                         "t"));
 }
 
 TEST(IntensityCorrection, LogNormalModelMatchesItsFormula) {
@@ -308,7 +312,8 @@ TEST(IntensityCorrection, LogNormalModelMatchesItsFormula) {
   const double h = 9.9747e-01, w = 3.1006e03, ro = 1.1573, x0 = 2.9721e03, m = -3.7168e-06, b = 1.2864e-02;
   for (const double x : {150.0, 1000.0, 2500.0, 4000.0}) {
     const double arg = (x - x0) * (ro * ro - 1) / (w * ro) + 1;
-    const double want = h * std::exp(-std::log(2.0) / std::pow(std::log(ro), 2) * std::pow(std::log(arg), 2)) + m * x + b;
+    const double want =
+        h * std::exp(-std::log(2.0) / std::pow(std::log(ro), 2) * std::pow(std::log(arg), 2)) + m * x + b;
     EXPECT_NEAR(s->evaluate(x), want, 1e-12) << x;
   }
 }

@@ -54,7 +54,8 @@ TEST(JcampErrors, CheckpointMismatch) {
 }
 
 TEST(JcampErrors, WrongNpoints) {
-  expect_error(file("##NPOINTS=5\n", "##XYDATA=(X++(Y..Y))\n1 1 2 3 4\n"), 6, "##NPOINTS=5 but ##XYDATA= (line 7) holds 4");
+  expect_error(file("##NPOINTS=5\n", "##XYDATA=(X++(Y..Y))\n1 1 2 3 4\n"), 6,
+               "##NPOINTS=5 but ##XYDATA= (line 7) holds 4");
   expect_error(file("##NPOINTS=3\n", "##XYDATA=(X++(Y..Y))\n1 1 2 3 4\n"), 6, "holds 4 points");
   expect_error(file("##NPOINTS=2.5\n", "##XYPOINTS=(XY..XY)\n1,2 3,4\n"), 6, "##NPOINTS=2.5");
   expect_error(file("##NPOINTS=many\n", "##XYPOINTS=(XY..XY)\n1,2 3,4\n"), 6, "not a finite number");
@@ -117,7 +118,8 @@ TEST(JcampErrors, TooManyPointsInAllBlocks) {
   // Each block is within the limit, the file is not: DUP counts cannot blow up memory.
   std::string text;
   for (int b = 0; b < 3; ++b)
-    text += fmt::format("##TITLE=b{}\n##XUNITS=PIXELS\n##FIRSTX=0\n##LASTX=1999999\n##XYDATA=(X++(Y..Y))\n0 1T000000\n##END=\n", b);
+    text += fmt::format(
+        "##TITLE=b{}\n##XUNITS=PIXELS\n##FIRSTX=0\n##LASTX=1999999\n##XYDATA=(X++(Y..Y))\n0 1T000000\n##END=\n", b);
   expect_error(text, 20, "DUP count 2000000 is out of range");
 }
 

@@ -10,9 +10,9 @@
 namespace ramanbench::spectra {
 namespace {
 
+using ::testing::Contains;
 using ::testing::ElementsAre;
 using ::testing::Pair;
-using ::testing::Contains;
 
 std::vector<Spectrum> read_ok(std::string_view text) {
   auto r = parse_jcamp(text, "r.jdx");
@@ -71,7 +71,8 @@ TEST(JcampReader, LinkBlockWithNestedBlocksGivesEachBlockWithData) {
 }
 
 TEST(JcampReader, XypointsSeparatorsAsWrittenInTheWild) {
-  for (std::string_view data : {"1,10;2,20;3,30\n", "1 10\n2 20\n3 30\n", "1, 10 2, 20\n3, 30\n", "1\t10\n2\t20\n3\t30\n"}) {
+  for (std::string_view data :
+       {"1,10;2,20;3,30\n", "1 10\n2 20\n3 30\n", "1, 10 2, 20\n3, 30\n", "1\t10\n2\t20\n3\t30\n"}) {
     const auto s = read_ok("##TITLE=t\n##XUNITS=PIXELS\n##XYPOINTS=(XY..XY)\n" + std::string(data) + "##END=\n");
     ASSERT_EQ(s.size(), 1u) << data;
     EXPECT_THAT(s[0].x, ElementsAre(1, 2, 3)) << data;
@@ -128,8 +129,9 @@ TEST(JcampReader, StandardLabelsOfOtherProgramsBecomeMetadata) {
 // Found by the fuzzer: a repeated label, the second one empty, must not leave a trailing
 // line break that the next read would trim away.
 TEST(JcampReader, RepeatedForeignLabelsKeepEveryValueAndRoundTrip) {
-  const auto s = read_ok("##TITLE=t\n##OWNER=\nfirst\n##OWNER=\n##OWNER=second\n##XUNITS=1/CM\n"
-                         "##XYPOINTS=(XY..XY)\n1,2\n##END=\n");
+  const auto s = read_ok(
+      "##TITLE=t\n##OWNER=\nfirst\n##OWNER=\n##OWNER=second\n##XUNITS=1/CM\n"
+      "##XYPOINTS=(XY..XY)\n1,2\n##END=\n");
   ASSERT_EQ(s.size(), 1u);
   EXPECT_THAT(s[0].meta.extra, Contains(Pair("jcamp.OWNER", "first\nsecond")));
   const auto again = read_ok(format_jcamp(s[0]));

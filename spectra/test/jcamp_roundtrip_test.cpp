@@ -45,7 +45,8 @@ void expect_identical(const Spectrum& got, const Spectrum& want) {
   EXPECT_TRUE(got.meta == want.meta);
   ASSERT_EQ(got.peaks.size(), want.peaks.size());
   for (std::size_t i = 0; i < want.peaks.size(); ++i) {
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(got.peaks[i].position), std::bit_cast<std::uint64_t>(want.peaks[i].position));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(got.peaks[i].position),
+              std::bit_cast<std::uint64_t>(want.peaks[i].position));
     EXPECT_EQ(std::bit_cast<std::uint64_t>(got.peaks[i].height), std::bit_cast<std::uint64_t>(want.peaks[i].height));
     EXPECT_EQ(std::bit_cast<std::uint64_t>(got.peaks[i].width), std::bit_cast<std::uint64_t>(want.peaks[i].width));
   }

@@ -45,15 +45,24 @@ FindPeaksOptions options_of(const nlohmann::json& kw) {
   FindPeaksOptions o;
   for (const auto& [key, v] : kw.items()) {
     if (v.is_null()) continue;
-    if (key == "height") o.height = interval_of(v);
-    else if (key == "threshold") o.threshold = interval_of(v);
-    else if (key == "distance") o.distance = v.get<double>();
-    else if (key == "prominence") o.prominence = interval_of(v);
-    else if (key == "width") o.width = interval_of(v);
-    else if (key == "wlen") o.wlen = v.get<double>();
-    else if (key == "rel_height") o.rel_height = v.get<double>();
-    else if (key == "plateau_size") o.plateau_size = interval_of(v);
-    else ADD_FAILURE() << "unknown find_peaks kwarg " << key;
+    if (key == "height")
+      o.height = interval_of(v);
+    else if (key == "threshold")
+      o.threshold = interval_of(v);
+    else if (key == "distance")
+      o.distance = v.get<double>();
+    else if (key == "prominence")
+      o.prominence = interval_of(v);
+    else if (key == "width")
+      o.width = interval_of(v);
+    else if (key == "wlen")
+      o.wlen = v.get<double>();
+    else if (key == "rel_height")
+      o.rel_height = v.get<double>();
+    else if (key == "plateau_size")
+      o.plateau_size = interval_of(v);
+    else
+      ADD_FAILURE() << "unknown find_peaks kwarg " << key;
   }
   return o;
 }
@@ -101,7 +110,8 @@ TEST(PeakConformance, AllReferenceSpectraMatchScipy) {
     const auto table = find_peaks(signal, options_of(peaks.at("find_peaks_kwargs")));
     ASSERT_TRUE(table) << table.error().what();
 
-    const std::size_t failures_before = static_cast<std::size_t>(::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count());
+    const std::size_t failures_before =
+        static_cast<std::size_t>(::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count());
     expect_indices("index", table->peaks, peaks.at("index"));
     ASSERT_TRUE(table->prominences && table->widths);
     expect_indices("left_bases", *table->left_bases, peaks.at("left_bases"));
@@ -113,13 +123,15 @@ TEST(PeakConformance, AllReferenceSpectraMatchScipy) {
     expect_floats("right_ips", *table->right_ips, peaks.at("right_ips"), dev);
     // `value` is the signal at each peak as the reference wrote it.
     ASSERT_EQ(table->peaks.size(), peaks.at("value").size());
-    for (std::size_t i = 0; i < table->peaks.size(); ++i) EXPECT_EQ(signal[table->peaks[i]], peaks.at("value")[i].get<double>());
+    for (std::size_t i = 0; i < table->peaks.size(); ++i)
+      EXPECT_EQ(signal[table->peaks[i]], peaks.at("value")[i].get<double>());
 
-    const std::size_t failures_after = static_cast<std::size_t>(::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count());
+    const std::size_t failures_after =
+        static_cast<std::size_t>(::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count());
     if (failures_after == failures_before) ++matched;
     total_peaks += table->peaks.size();
   }
-  std::cout << "[conformance] " << matched << "/" << files.size() << " spectra identical to scipy, "
-            << total_peaks << " peaks, " << dev.inexact << " floats not bit-equal, worst relative deviation "
-            << dev.worst_relative << "\n";
+  std::cout << "[conformance] " << matched << "/" << files.size() << " spectra identical to scipy, " << total_peaks
+            << " peaks, " << dev.inexact << " floats not bit-equal, worst relative deviation " << dev.worst_relative
+            << "\n";
 }

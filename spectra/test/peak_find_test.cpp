@@ -25,8 +25,8 @@ PeakTable run(const std::vector<double>& x, const FindPeaksOptions& o = {}) {
 
 TEST(FindPeaks, StrictMaximaOnlyAndNeverAtTheEnds) {
   EXPECT_EQ(run({0, 1, 0}).peaks, Idx{1});
-  EXPECT_EQ(run({5, 1, 5}).peaks, Idx{});         // both ends are higher but are ends
-  EXPECT_EQ(run({0, 1, 2, 3}).peaks, Idx{});      // rising to the last sample
+  EXPECT_EQ(run({5, 1, 5}).peaks, Idx{});     // both ends are higher but are ends
+  EXPECT_EQ(run({0, 1, 2, 3}).peaks, Idx{});  // rising to the last sample
   EXPECT_EQ(run({0, 2, 1, 3, 0}).peaks, (Idx{1, 3}));
   EXPECT_EQ(run({}).peaks, Idx{});
   EXPECT_EQ(run({1}).peaks, Idx{});
@@ -182,7 +182,7 @@ TEST(FindPeaks, WlenLimitsTheWindowRoundingUpAndToTheNextOdd) {
   t = run(x, o);
   EXPECT_EQ(*t.prominences, (std::vector<double>{2, 4}));
   EXPECT_EQ(*t.left_bases, (Idx{0, 3}));  // peak 2: [0, 4] reaches 0 @0
-  o.wlen = 1e9;  // wider than the signal: as without a window
+  o.wlen = 1e9;                           // wider than the signal: as without a window
   EXPECT_EQ(*run(x, o).prominences, (std::vector<double>{2, 5}));
 }
 

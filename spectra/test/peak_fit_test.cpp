@@ -68,8 +68,9 @@ TEST(PeakProfiles, AreasMatchTheAnalyticIntegrals) {
     const double step = w / 200.0;
     const double half_range = 2000.0 * w;
     for (double x = -half_range; x < half_range; x += step) {
-      sum += 0.5 * step * (peak_profile(PeakShape::pseudo_voigt, x, 0, w, h, eta) +
-                           peak_profile(PeakShape::pseudo_voigt, x + step, 0, w, h, eta));
+      sum += 0.5 * step *
+             (peak_profile(PeakShape::pseudo_voigt, x, 0, w, h, eta) +
+              peak_profile(PeakShape::pseudo_voigt, x + step, 0, w, h, eta));
     }
     // Tail of h*eta/(1+4x^2/w^2) beyond R on both sides: h*eta*w*(pi/2 - atan(2R/w)).
     sum += h * eta * w * (std::numbers::pi / 2 - std::atan(2 * half_range / w));
@@ -109,7 +110,8 @@ TEST(PeakFit, RecoversNoiseFreeSinglePeaksOfEachShape) {
     EXPECT_NEAR(p.area.value, peak_area(PeakShape::pseudo_voigt, 6.0, 120.0, eta), 1e-6);
     // The local background at the centre (offset about the window midpoint).
     const auto& g = r->groups[0];
-    EXPECT_NEAR(g.background_offset.value + g.background_slope.value * (47.3 - g.x_reference), 15.0 + c.slope * 47.3, 1e-6);
+    EXPECT_NEAR(g.background_offset.value + g.background_slope.value * (47.3 - g.x_reference), 15.0 + c.slope * 47.3,
+                1e-6);
   }
 }
 
@@ -278,8 +280,9 @@ TEST(PeakFit, ShortWindowsGrowAndOnlyATooShortSpectrumLeavesALineUnfitted) {
   for (std::size_t k : {0u, 1u}) {
     EXPECT_FALSE(tiny->peaks[k].fitted) << k;
     EXPECT_TRUE(std::isnan(tiny->peaks[k].center.value) && std::isnan(tiny->peaks[k].snr)) << k;
-    EXPECT_EQ(tiny->peaks[k].status,
-              "not fitted: the spectrum has 8 samples where pseudo-voigt on a constant background needs 10 for 2 lines");
+    EXPECT_EQ(
+        tiny->peaks[k].status,
+        "not fitted: the spectrum has 8 samples where pseudo-voigt on a constant background needs 10 for 2 lines");
     EXPECT_EQ(tiny->peaks[k].status.find(','), std::string::npos);
   }
   EXPECT_TRUE(tiny->peaks[2].fitted) << tiny->peaks[2].status;

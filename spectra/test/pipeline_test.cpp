@@ -34,8 +34,7 @@ Spectrum synthetic(double scale, std::size_t n = 800) {
     const double x = 200.0 + static_cast<double>(i) * 2.0;
     const double base = 300 + 0.2 * x + 2e-5 * x * x;
     double peaks = 0;
-    for (double c : {620.9, 1001.4, 1031.8, 1602.3})
-      peaks += 1000.0 / (1.0 + std::pow((x - c) / 4.0, 2));
+    for (double c : {620.9, 1001.4, 1031.8, 1602.3}) peaks += 1000.0 / (1.0 + std::pow((x - c) / 4.0, 2));
     s.x.push_back(x);
     s.y.push_back(scale * (base + peaks) + 5.0 * std::sin(0.7 * static_cast<double>(i)));
   }
@@ -142,8 +141,8 @@ TEST(Pipeline, BatchEqualsOneAtATime) {
     const auto& b = (*batch)[i];
     EXPECT_EQ(b.baseline_info.iterations, one->baseline_info.iterations);
     EXPECT_EQ(b.baseline_info.converged, one->baseline_info.converged);
-    const double range = *std::max_element(in[i].y.begin(), in[i].y.end()) -
-                         *std::min_element(in[i].y.begin(), in[i].y.end());
+    const double range =
+        *std::max_element(in[i].y.begin(), in[i].y.end()) - *std::min_element(in[i].y.begin(), in[i].y.end());
     for (std::size_t k = 0; k < b.baseline.size(); ++k) ASSERT_NEAR(b.baseline[k], one->baseline[k], 1e-9 * range);
     ASSERT_EQ(b.peaks.size(), one->peaks.size());
     for (std::size_t k = 0; k < b.peaks.size(); ++k) EXPECT_EQ(b.peaks[k].index, one->peaks[k].index);

@@ -115,7 +115,8 @@ TEST(Savgol, ReproducesPolynomialsUpToItsOrderEverywhere) {
     }
     auto r = savgol_filter(y, w, p);
     ASSERT_TRUE(r);
-    for (std::size_t i = 0; i < n; ++i) ASSERT_NEAR((*r)[i], y[i], 1e-11 * (1 + std::abs(y[i]))) << "w " << w << " i " << i;
+    for (std::size_t i = 0; i < n; ++i)
+      ASSERT_NEAR((*r)[i], y[i], 1e-11 * (1 + std::abs(y[i]))) << "w " << w << " i " << i;
     auto d = savgol_filter(y, w, p, {1, 0.5});
     ASSERT_TRUE(d);
     for (std::size_t i = 0; i < n; ++i) ASSERT_NEAR((*d)[i], dy[i] / 0.5, 1e-9) << "w " << w << " i " << i;
@@ -171,5 +172,5 @@ TEST(Savgol, BadParametersAreNamed) {
   EXPECT_NE(r.error().message.find("y[4]"), std::string::npos) << r.error().message;
   EXPECT_FALSE(savgol_coeffs(5, 2, {}, 5.0));
   EXPECT_NE(msg(6, 2).find("must be odd"), std::string::npos);  // scipy >= 1.9 accepts it, shifted
-  EXPECT_TRUE(savgol_coeffs(6, 2));  // coefficients of an even window are well defined
+  EXPECT_TRUE(savgol_coeffs(6, 2));                             // coefficients of an even window are well defined
 }

@@ -79,7 +79,7 @@ TEST_F(SharedData, EveryXyFileHasTheManifestPointCountAndRange) {
     EXPECT_EQ(s.x_unit, XUnit::raman_shift_cm1);
     EXPECT_TRUE(same_to_6_digits(s.x.front(), e.xmin)) << s.x.front() << " vs " << e.xmin;
     EXPECT_TRUE(same_to_6_digits(s.x.back(), e.xmax)) << s.x.back() << " vs " << e.xmax;
-    EXPECT_LT(s.x.front(), s.x.back());  // ascending, as the README says
+    EXPECT_LT(s.x.front(), s.x.back());   // ascending, as the README says
     EXPECT_FALSE(s.meta.sample.empty());  // "# substance: ..."
   }
   std::size_t files = 0;
@@ -110,8 +110,9 @@ TEST_F(SharedData, EveryOriginalGivesTheXAndYOfItsXyFile) {
     std::size_t bad = 0;
     for (std::size_t i = 0; i < o.size(); ++i) {
       if (same_to_6_digits(d.x[i], o.x[i]) && same_to_6_digits(d.y[i], o.y[i])) continue;
-      if (++bad <= 3) ADD_FAILURE() << "point " << i << ": orig (" << o.x[i] << ", " << o.y[i] << ") xy (" << d.x[i]
-                                    << ", " << d.y[i] << ")";
+      if (++bad <= 3)
+        ADD_FAILURE() << "point " << i << ": orig (" << o.x[i] << ", " << o.y[i] << ") xy (" << d.x[i] << ", " << d.y[i]
+                      << ")";
     }
     EXPECT_EQ(bad, 0u);
   }
@@ -121,8 +122,8 @@ TEST_F(SharedData, EveryOriginalFileLoadsAndIsRecognised) {
   std::set<std::string> listed;
   for (const Entry& e : manifest_) listed.insert(e.orig);
   const std::map<std::string, std::string> expected_flavour = {
-      {"rruff", "rruff"}, {"enlighten", "enlighten"}, {"ICV", "bwtek"}, {"FMNT", "tsv"}, {"TOP", "tsv"},
-      {"LS4", "jasco"},   {"rameau", "tsv"}};
+      {"rruff", "rruff"}, {"enlighten", "enlighten"}, {"ICV", "bwtek"}, {"FMNT", "tsv"},
+      {"TOP", "tsv"},     {"LS4", "jasco"},           {"rameau", "tsv"}};
   std::size_t files = 0;
   for (const auto& f : fs::recursive_directory_iterator(raman_ / "orig")) {
     if (!f.is_regular_file() || f.path().extension() == ".json") continue;  // the ASTM peak table

@@ -131,7 +131,8 @@ TEST(Snip, SimdPassesAreBitIdenticalToTheScalarOne) {
           kernel(pass);
           for (std::size_t j = 0; j < cur.size(); ++j)
             ASSERT_EQ(std::bit_cast<std::uint64_t>(ref[j]), std::bit_cast<std::uint64_t>(out[j]))
-                << "order " << order << " k " << k << " j " << j << (kernel == &detail::snip_pass_avx2     ? " avx2"
+                << "order " << order << " k " << k << " j " << j
+                << (kernel == &detail::snip_pass_avx2     ? " avx2"
                     : kernel == &detail::snip_pass_avx512 ? " avx512"
                                                           : " dispatched");
         }
@@ -157,8 +158,8 @@ TEST(Snip, PipelinedPassesEqualOnePassPerWindow) {
           std::vector<double> c = input, d(m);
           const double* got = detail::snip_passes_pipelined(c.data(), d.data(), m, hw, order, chunk);
           for (std::size_t j = 0; j < m; ++j)
-            ASSERT_EQ(got[j], expected[j]) << "m " << m << " order " << order << " hw " << hw << " chunk " << chunk
-                                           << " j " << j;
+            ASSERT_EQ(got[j], expected[j])
+                << "m " << m << " order " << order << " hw " << hw << " chunk " << chunk << " j " << j;
         }
       }
     }

@@ -35,7 +35,9 @@ Spectrum full_spectrum(XUnit unit) {
   m.processing = {"dark(subtract)", "despike(width=3, threshold=6.5)", "baseline(als, lambda=1e5)"};
   m.software_version = "0.1.0";
   m.wavelength_coeffs = {756.0833740234375, 0.1774686872959137, -4.1083956602960825e-05, 1.0994865462521375e-08};
-  m.extra = {{"ENLIGHTEN Version", "4.1.44"}, {"Battery %", ""}, {"Device ID", "<DeviceID USB:0x24aa:0x4000:0:5>"},
+  m.extra = {{"ENLIGHTEN Version", "4.1.44"},
+             {"Battery %", ""},
+             {"Device ID", "<DeviceID USB:0x24aa:0x4000:0:5>"},
              {"Full time(mm:ss)", "4:00"}};
   return s;
 }
@@ -180,8 +182,9 @@ TEST(CsvWriter, TruncatedFileIsDetected) {
 
 // Real instrument files survive a trip through our CSV with every header field.
 TEST(CsvWriter, RealFilesRoundTrip) {
-  for (const char* name : {"enlighten/acetaminophen.csv", "ramanchada2/ICV_BW532__PST02_iRPlus532_Z050_100_2500msx5.txt",
-                           "ramanchada2/TOP_Ho633__neon_new2_Z010.txt"}) {
+  for (const char* name :
+       {"enlighten/acetaminophen.csv", "ramanchada2/ICV_BW532__PST02_iRPlus532_Z050_100_2500msx5.txt",
+        "ramanchada2/TOP_Ho633__neon_new2_Z010.txt"}) {
     auto s = read_text(test::test_data_dir() / "raman" / name);
     ASSERT_TRUE(s) << s.error().what();
     EXPECT_EQ(round_trip(*s), *s) << name;

@@ -34,9 +34,7 @@ TEST(TextErrors, HeaderWithoutData) {
   expect_error("# title: x\nWavenumber,Intensity\n", Errc::parse_error, 2, "no data rows");
 }
 
-TEST(TextErrors, OneColumnOnly) {
-  expect_error("x\n1\n2\n3\n", Errc::parse_error, 2, "only one column");
-}
+TEST(TextErrors, OneColumnOnly) { expect_error("x\n1\n2\n3\n", Errc::parse_error, 2, "only one column"); }
 
 TEST(TextErrors, NonNumericCellInTheDataBlock) {
   expect_error("x,y\n1,2\n3,abc\n5,6\n", Errc::parse_error, 3, "'abc' in column 2 ('y') is not a number");
@@ -68,15 +66,13 @@ TEST(TextErrors, TextInTheMiddleOfTheDataIsNotSwallowed) {
   expect_error("x,y\n1,abc\n2,3\n", Errc::parse_error, 2, "'abc'");
 }
 
-TEST(TextErrors, FewerThanTwoRows) {
-  expect_error("x,y\n1,2\n", Errc::parse_error, 2, "only one data row");
-}
+TEST(TextErrors, FewerThanTwoRows) { expect_error("x,y\n1,2\n", Errc::parse_error, 2, "only one data row"); }
 
 TEST(TextErrors, MissingColumnIsNotFound) {
   TextReadOptions by_name;
   by_name.y_column = std::string("Processed");
-  expect_error("# c\nShift,Raw\n1,2\n3,4\n", Errc::not_found, 2, "no y column named 'Processed' (columns: 'Shift', 'Raw')",
-               by_name);
+  expect_error("# c\nShift,Raw\n1,2\n3,4\n", Errc::not_found, 2,
+               "no y column named 'Processed' (columns: 'Shift', 'Raw')", by_name);
   expect_error("1,2\n3,4\n", Errc::not_found, 1, "the file names no columns", by_name);
   TextReadOptions by_index;
   by_index.x_column = std::size_t{2};
@@ -119,17 +115,20 @@ TEST(TextErrors, BwtekAbsoluteWavenumberIsNotARamanShift) {
 }
 
 TEST(TextErrors, NoRowsWithBothColumnsAfterBlankCells) {
-  expect_error("File Version;BWSpec4.11_1\nPixel;Raman Shift;Dark Subtracted #1;\n0; ;2;\n1;5;3;\n",
-               Errc::parse_error, 3, "fewer than two rows have both");
+  expect_error("File Version;BWSpec4.11_1\nPixel;Raman Shift;Dark Subtracted #1;\n0; ;2;\n1;5;3;\n", Errc::parse_error,
+               3, "fewer than two rows have both");
 }
 
 TEST(TextErrors, JcampIsRefusedNotMisread) {
-  expect_error("##TITLE=x\n##JCAMP-DX=5.01\n##XYDATA=(X++(Y..Y))\n1 2 3 4\n##END=\n", Errc::unsupported, 1,
-               "JCAMP-DX");
+  expect_error("##TITLE=x\n##JCAMP-DX=5.01\n##XYDATA=(X++(Y..Y))\n1 2 3 4\n##END=\n", Errc::unsupported, 1, "JCAMP-DX");
 }
 
 TEST(TextErrors, Utf16IsRefused) {
-  expect_error(std::string_view("\xFF\xFE" "1\0,\0" "2\0", 8), Errc::parse_error, 1, "UTF-16");
+  expect_error(std::string_view("\xFF\xFE"
+                                "1\0,\0"
+                                "2\0",
+                                8),
+               Errc::parse_error, 1, "UTF-16");
 }
 
 TEST(TextErrors, ReadTextNamesTheMissingFile) {

@@ -40,8 +40,8 @@ TEST(TextReader, CommaSeparatedWithHeaderRow) {
 // Issue 16: a name row with another separator than the rows (x,y above space- or tab-
 // separated numbers, or "x y" above tabs) names the columns; it is not a metadata key.
 TEST(TextReader, NameRowWithAnotherSeparatorNamesTheColumns) {
-  for (const char* text : {"x,y\n100 5\n101 6\n", "x,y\n100\t5\n101\t6\n", "x y\n100\t5\n101\t6\n",
-                           "x;y\n100,5\n101,6\n"}) {
+  for (const char* text :
+       {"x,y\n100 5\n101 6\n", "x,y\n100\t5\n101\t6\n", "x y\n100\t5\n101\t6\n", "x;y\n100,5\n101,6\n"}) {
     const auto t = table_ok(text);
     EXPECT_EQ(t.column_names, (std::vector<std::string>{"x", "y"})) << text;
     EXPECT_TRUE(t.header_fields.empty()) << text << ": " << t.header_fields.front().first;
@@ -79,9 +79,7 @@ TEST(TextReader, SemicolonsWithDecimalCommas) {
   EXPECT_EQ(s.x_unit, XUnit::wavelength_nm);
 }
 
-TEST(TextReader, TabsWithDecimalCommas) {
-  EXPECT_EQ(parse_ok("1,5\t2,5\n3,5\t4,5\n").x, (V{1.5, 3.5}));
-}
+TEST(TextReader, TabsWithDecimalCommas) { EXPECT_EQ(parse_ok("1,5\t2,5\n3,5\t4,5\n").x, (V{1.5, 3.5})); }
 
 TEST(TextReader, SeparatorIsTheOneUnderWhichTheFirstRowReads) {
   const auto t = table_ok("1 ;\t2,5\n3\t; 4\n");
@@ -107,19 +105,17 @@ TEST(TextReader, CommentLinesBeforeAndInsideTheDataAreSkipped) {
   EXPECT_EQ(s.x, (V{1, 3, 5}));
 }
 
-TEST(TextReader, SemicolonLinesAreCommentsInCommaFiles) {
-  EXPECT_EQ(parse_ok("1,2\n; note\n3,4\n").x, (V{1, 3}));
-}
+TEST(TextReader, SemicolonLinesAreCommentsInCommaFiles) { EXPECT_EQ(parse_ok("1,2\n; note\n3,4\n").x, (V{1, 3})); }
 
 TEST(TextReader, CommentKeyValuesBecomeMetadata) {
   const auto text =
       "# laser wavelength: 785 nm\n# sample: calcite\n# operator = Ann\n# integration time: 2 s\n"
       "# Just prose without a pair\n1 2\n3 4\n";
   const auto t = table_ok(text);
-  EXPECT_EQ(t.header_fields, (std::vector<Field>{{"laser wavelength", "785 nm"},
-                                                 {"sample", "calcite"},
-                                                 {"operator", "Ann"},
-                                                 {"integration time", "2 s"}}));
+  EXPECT_EQ(
+      t.header_fields,
+      (std::vector<Field>{
+          {"laser wavelength", "785 nm"}, {"sample", "calcite"}, {"operator", "Ann"}, {"integration time", "2 s"}}));
   const auto s = parse_ok(text);
   EXPECT_EQ(s.meta.excitation_nm, 785.0);
   EXPECT_EQ(s.meta.sample, "calcite");
@@ -216,7 +212,8 @@ TEST(TextReader, DescendingXKeepsTheFileOrder) {
 TEST(TextReader, LabSpecHeaderIsTheHoribaFlavour) {
   const auto text =
       "#Acq. time (s)=\t10\n#Accumulations=\t2\n#Laser (nm)=\t532.17\n#Title=\tmy sample\n"
-      "#Detector temperature (\xC2\xB0""C)=\t-60.5\n#Instrument=\tLabRAM HR\n#Full time(mm:ss)=\t4:00\n"
+      "#Detector temperature (\xC2\xB0"
+      "C)=\t-60.5\n#Instrument=\tLabRAM HR\n#Full time(mm:ss)=\t4:00\n"
       "#Acquired=\t01.02.2024 10:11:12\n#Wave\t#Intensity\n100\t1\n101\t2\n";
   const auto t = table_ok(text);
   EXPECT_EQ(t.flavour, "horiba");

@@ -14,11 +14,11 @@ namespace {
 
 TEST(TextSeeds, EverySeedParsesAsItsFlavour) {
   const std::map<std::string, std::string> flavour = {
-      {"bwtek.txt", "bwtek"},        {"cr_only_bom.csv", "csv"},     {"enlighten.csv", "enlighten"},
-      {"european.txt", "whitespace"}, {"generic.csv", "csv"},        {"horiba_labspec.txt", "horiba"},
-      {"horiba_plain.txt", "tsv"},   {"jasco.txt", "jasco"},         {"quoted.csv", "csv"},
-      {"ramanbench.csv", "ramanbench"}, {"rruff.txt", "rruff"},      {"semicolon_decimal_comma.csv", "csv"},
-      {"tab_named.tsv", "tsv"},      {"whitespace.xy", "whitespace"}};
+      {"bwtek.txt", "bwtek"},           {"cr_only_bom.csv", "csv"},     {"enlighten.csv", "enlighten"},
+      {"european.txt", "whitespace"},   {"generic.csv", "csv"},         {"horiba_labspec.txt", "horiba"},
+      {"horiba_plain.txt", "tsv"},      {"jasco.txt", "jasco"},         {"quoted.csv", "csv"},
+      {"ramanbench.csv", "ramanbench"}, {"rruff.txt", "rruff"},         {"semicolon_decimal_comma.csv", "csv"},
+      {"tab_named.tsv", "tsv"},         {"whitespace.xy", "whitespace"}};
   const auto dir = test::test_data_dir().parent_path() / "fuzz" / "seeds" / "fuzz_text";
   std::size_t seen = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {

@@ -64,16 +64,16 @@ const std::vector<RefSpectrum>& reference_spectra(const std::filesystem::path& s
 
 std::vector<WhittakerBackend> backends() {
   std::vector<WhittakerBackend> out;
-  for (auto b : {WhittakerBackend::reference, WhittakerBackend::scalar, WhittakerBackend::avx2,
-                 WhittakerBackend::avx512}) {
+  for (auto b :
+       {WhittakerBackend::reference, WhittakerBackend::scalar, WhittakerBackend::avx2, WhittakerBackend::avx512}) {
     if (backend_available(b)) out.push_back(b);
   }
   return out;
 }
 
 using SingleFn = std::function<Result<BaselineResult>(std::span<const double>, WhittakerBackend)>;
-using BatchFn = std::function<Result<std::vector<BaselineResult>>(std::span<const std::span<const double>>,
-                                                                  WhittakerBackend)>;
+using BatchFn =
+    std::function<Result<std::vector<BaselineResult>>(std::span<const std::span<const double>>, WhittakerBackend)>;
 
 struct Tally {
   int iter_match = 0, conv_match = 0, total = 0;
@@ -90,7 +90,8 @@ void check_one(const RefSpectrum& s, const Reference& ref, const BaselineResult&
   EXPECT_EQ(got.converged, ref.converged) << label << " " << s.name;
   ASSERT_EQ(got.baseline.size(), ref.baseline.size()) << label << " " << s.name;
   double worst = 0;
-  for (std::size_t i = 0; i < got.baseline.size(); ++i) worst = std::max(worst, std::abs(got.baseline[i] - ref.baseline[i]));
+  for (std::size_t i = 0; i < got.baseline.size(); ++i)
+    worst = std::max(worst, std::abs(got.baseline[i] - ref.baseline[i]));
   worst /= s.range;
   EXPECT_LE(worst, 1e-8) << label << " " << s.name;
   if (worst > t.worst) {
@@ -100,8 +101,8 @@ void check_one(const RefSpectrum& s, const Reference& ref, const BaselineResult&
 }
 
 void report(const std::string& label, const Tally& t) {
-  std::printf("%-22s n_iter %d/%d  converged %d/%d  worst |dz|/range %.2e (%s)\n", label.c_str(), t.iter_match,
-              t.total, t.conv_match, t.total, t.worst, t.worst_name.c_str());
+  std::printf("%-22s n_iter %d/%d  converged %d/%d  worst |dz|/range %.2e (%s)\n", label.c_str(), t.iter_match, t.total,
+              t.conv_match, t.total, t.worst, t.worst_name.c_str());
 }
 
 void run_single(const char* method, const SingleFn& fn) {
@@ -135,7 +136,8 @@ void run_batch(const char* method, const BatchFn& fn) {
       auto got = fn(ys, b);
       ASSERT_TRUE(got) << got.error().what();
       ASSERT_EQ(got->size(), group.size());
-      for (std::size_t k = 0; k < group.size(); ++k) check_one(*group[k], group[k]->methods.at(method), (*got)[k], label, t);
+      for (std::size_t k = 0; k < group.size(); ++k)
+        check_one(*group[k], group[k]->methods.at(method), (*got)[k], label, t);
     }
     report(label, t);
   }

@@ -56,8 +56,8 @@ double rms_error(const std::vector<double>& a, const std::vector<double>& b) {
 
 std::vector<WhittakerBackend> backends() {
   std::vector<WhittakerBackend> out;
-  for (auto b : {WhittakerBackend::reference, WhittakerBackend::scalar, WhittakerBackend::avx2,
-                 WhittakerBackend::avx512}) {
+  for (auto b :
+       {WhittakerBackend::reference, WhittakerBackend::scalar, WhittakerBackend::avx2, WhittakerBackend::avx512}) {
     if (backend_available(b)) out.push_back(b);
   }
   return out;

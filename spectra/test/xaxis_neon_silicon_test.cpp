@@ -83,8 +83,8 @@ struct PathResult {
   WavelengthCalibration neon;
   LaserCalibration laser;
   std::vector<BandMatch> bands;
-  double rms = 0;              // polystyrene vs ASTM after neon + silicon
-  ShiftCorrection ps_offset;   // neon axis, laser zeroed on polystyrene instead of silicon
+  double rms = 0;             // polystyrene vs ASTM after neon + silicon
+  ShiftCorrection ps_offset;  // neon axis, laser zeroed on polystyrene instead of silicon
 };
 
 void report(const std::string& name, const PathResult& r) {
@@ -202,4 +202,3 @@ TEST(XaxisNeonSilicon, BwTek785NeonPixelsCalibratePolystyrene) {
   EXPECT_LT(residual_rms(covered), 1.0);
   EXPECT_LT(r.ps_offset.cv_rms_cm1, 0.7);
 }
-

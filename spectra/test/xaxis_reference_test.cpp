@@ -34,7 +34,8 @@ TEST(XaxisReference, NeonAndArgonAssetsLoadSortedWithKnownLines) {
   }
   // Strong calibration lines every neon/argon table has (NIST ASD, air).
   const auto has = [](const std::vector<EmissionLine>& l, double nm) {
-    return std::any_of(l.begin(), l.end(), [&](const EmissionLine& e) { return std::fabs(e.wavelength_nm_air - nm) < 1e-4; });
+    return std::any_of(l.begin(), l.end(),
+                       [&](const EmissionLine& e) { return std::fabs(e.wavelength_nm_air - nm) < 1e-4; });
   };
   EXPECT_TRUE(has(*ne, 585.24879));
   EXPECT_TRUE(has(*ne, 640.2248));
@@ -79,9 +80,10 @@ TEST(XaxisReference, UnknownStandardNamesTheParameter) {
 }
 
 TEST(XaxisReference, EmissionCsvParsing) {
-  auto ok = parse_emission_lines("# comment\nsource,wavelength_nm_air,relative_intensity\n\"NIST, ASD\",640.2248,200\n"
-                                 "x,585.24879,\n",
-                                 "t.csv");
+  auto ok = parse_emission_lines(
+      "# comment\nsource,wavelength_nm_air,relative_intensity\n\"NIST, ASD\",640.2248,200\n"
+      "x,585.24879,\n",
+      "t.csv");
   ASSERT_TRUE(ok) << ok.error().what();
   ASSERT_EQ(ok->size(), 2u);
   EXPECT_DOUBLE_EQ((*ok)[0].wavelength_nm_air, 585.24879);  // sorted
@@ -106,13 +108,13 @@ TEST(XaxisReference, StandardsJsonParsing) {
   auto ok = parse_reference_standards(
       R"({"standards":[{"name":"x","bands":[{"shift_cm1":900},{"shift_cm1":100,"relative_intensity":3}]}]})", "t");
   ASSERT_TRUE(ok) << ok.error().what();
-  EXPECT_DOUBLE_EQ(ok->front().bands.front().shift_cm1, 100);  // sorted
+  EXPECT_DOUBLE_EQ(ok->front().bands.front().shift_cm1, 100);   // sorted
   EXPECT_DOUBLE_EQ(ok->front().primary_band().shift_cm1, 100);  // strongest when none is primary
-  for (const char* bad : {"not json", R"({"x":[]})", R"({"standards":[{"bands":[{"shift_cm1":1}]}]})",
-                          R"({"standards":[{"name":"x","bands":[]}]})",
-                          R"({"standards":[{"name":"x","bands":[{"shift_cm1":"1"}]}]})",
-                          R"({"standards":[{"name":"x","bands":[{"shift_cm1":1,"primary":1}]}]})",
-                          R"({"standards":[{"name":"x","aliases":"y","bands":[{"shift_cm1":1}]}]})"}) {
+  for (const char* bad :
+       {"not json", R"({"x":[]})", R"({"standards":[{"bands":[{"shift_cm1":1}]}]})",
+        R"({"standards":[{"name":"x","bands":[]}]})", R"({"standards":[{"name":"x","bands":[{"shift_cm1":"1"}]}]})",
+        R"({"standards":[{"name":"x","bands":[{"shift_cm1":1,"primary":1}]}]})",
+        R"({"standards":[{"name":"x","aliases":"y","bands":[{"shift_cm1":1}]}]})"}) {
     auto r = parse_reference_standards(bad, "t");
     ASSERT_FALSE(r) << bad;
     EXPECT_EQ(r.error().code, Errc::parse_error);

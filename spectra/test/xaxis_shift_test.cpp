@@ -124,12 +124,12 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(XaxisShift, EnlightenLibrarySpectraAreAlreadyCorrected) {
   RAMANBENCH_REQUIRE_SHARED(shared);
-  for (const auto& [file, name] : std::vector<std::pair<std::string, std::string>>{
-           {"enlighten__polystyrene.xy", "polystyrene"},
-           {"enlighten__cyclohexane.xy", "cyclohexane"},
-           {"enlighten__acetaminophen.xy", "acetaminophen"},
-           {"enlighten__toluene.xy", "toluene"},
-           {"enlighten__Silicon.xy", "silicon"}}) {
+  for (const auto& [file, name] :
+       std::vector<std::pair<std::string, std::string>>{{"enlighten__polystyrene.xy", "polystyrene"},
+                                                        {"enlighten__cyclohexane.xy", "cyclohexane"},
+                                                        {"enlighten__acetaminophen.xy", "acetaminophen"},
+                                                        {"enlighten__toluene.xy", "toluene"},
+                                                        {"enlighten__Silicon.xy", "silicon"}}) {
     const auto d = read_xy(shared / "data/raman/xy" / file);
     ShiftCorrectionOptions o;
     o.match.min_bands = name == "silicon" ? 1 : 3;

@@ -112,8 +112,8 @@ std::vector<double> synthetic_lamp(const std::vector<double>& pixels, const Axis
 
 void print(const std::string& name, const WavelengthCalibration& c) {
   std::cout << name << ": order " << c.order << ", " << c.lines_used << "/" << c.lines.size() << " lines used, "
-            << c.peaks_found << " peaks, offset " << c.offset_nm << " nm, FWHM " << c.fwhm_nm << " nm, RMS "
-            << c.rms_nm << " nm, LOO RMS " << c.cv_rms_nm << " nm\n";
+            << c.peaks_found << " peaks, offset " << c.offset_nm << " nm, FWHM " << c.fwhm_nm << " nm, RMS " << c.rms_nm
+            << " nm, LOO RMS " << c.cv_rms_nm << " nm\n";
   for (const auto& m : c.lines)
     std::cout << "   u=" << m.axis_position << " ref=" << m.reference_nm << " res=" << m.residual_nm
               << " loo=" << m.cv_residual_nm << " snr=" << m.peak_snr << (m.blended ? " blend" : "")
@@ -199,7 +199,6 @@ TEST(XaxisWavelength, SyntheticLampRecoversTruthFromAnOffsetStart) {
   EXPECT_LT(cal->rms_nm, 0.005);
 }
 
-
 TEST(XaxisWavelength, SyntheticToleratesMissingAndExtraLines) {
   std::vector<double> px(1400);
   for (std::size_t i = 0; i < px.size(); ++i) px[i] = static_cast<double>(i);
@@ -229,7 +228,8 @@ TEST(XaxisWavelength, FixedOrderIsHonoured) {
   const auto y = synthetic_lamp(px, truth, lines, 0.35, 5.0, 3);
   WavelengthCalibrationOptions o;
   o.order = 5;
-  auto cal = calibrate_wavelength(px, y, AxisPolynomial::from_raw(std::vector<double>{780.3, 0.19, -1.45e-5, 2e-9}), lines, o);
+  auto cal =
+      calibrate_wavelength(px, y, AxisPolynomial::from_raw(std::vector<double>{780.3, 0.19, -1.45e-5, 2e-9}), lines, o);
   ASSERT_TRUE(cal) << cal.error().what();
   EXPECT_EQ(cal->order, 5);
   EXPECT_LT(cal->rms_nm, 0.005);
@@ -249,7 +249,7 @@ TEST(XaxisWavelength, TooFewLinesIsAnError) {
 
 TEST(XaxisWavelength, OrderHigherThanTheLinesAllowIsAnError) {
   // Six clean lines: enough to calibrate, not for order 7.
-  const std::vector<EmissionLine> six = {{830.03258, 300, ""}, {837.7608, 800, ""}, {849.53598, 700, ""},
+  const std::vector<EmissionLine> six = {{830.03258, 300, ""}, {837.7608, 800, ""},  {849.53598, 700, ""},
                                          {859.12584, 400, ""}, {865.43831, 600, ""}, {878.06226, 600, ""}};
   std::vector<double> px(1024);
   for (std::size_t i = 0; i < px.size(); ++i) px[i] = static_cast<double>(i);

@@ -40,8 +40,8 @@ constexpr int k_fault = 4;
 
 struct SimLaser {
   SimLaser() {
-    proc = std::make_unique<ChildProcess>(std::vector<std::string>{RAMANBENCH_BIN, "sim", "laser", "--modbus-tcp",
-                                                                   "127.0.0.1:0", "--warmup-ms", "0"});
+    proc = std::make_unique<ChildProcess>(
+        std::vector<std::string>{RAMANBENCH_BIN, "sim", "laser", "--modbus-tcp", "127.0.0.1:0", "--warmup-ms", "0"});
     auto line = proc->wait_for("listening on", 20s);
     EXPECT_TRUE(line) << proc->output();
     if (!line) return;
@@ -294,7 +294,8 @@ TEST(AcquireProcess, OutputFolderTurningReadOnlyStopsTheRunAndResumeCompletes) {
     if (::mount(out.c_str(), out.c_str(), nullptr, MS_BIND, nullptr) != 0)
       RAMANBENCH_MISSING("a bind mount for the read-only folder test (" << std::strerror(errno) << ")");
     unmount.mounted = true;
-    ASSERT_EQ(::mount(nullptr, out.c_str(), nullptr, MS_BIND | MS_REMOUNT | MS_RDONLY, nullptr), 0) << std::strerror(errno);
+    ASSERT_EQ(::mount(nullptr, out.c_str(), nullptr, MS_BIND | MS_REMOUNT | MS_RDONLY, nullptr), 0)
+        << std::strerror(errno);
     const auto rc = p.wait(30s);
     ASSERT_TRUE(rc);
     EXPECT_EQ(*rc, 1) << p.output();
@@ -336,7 +337,8 @@ TEST(AcquireProcess, BadPlanAndUsageErrors) {
   EXPECT_FALSE(fs::exists(dir / "out"));
   auto usage = run_command({RAMANBENCH_BIN, "acquire", "--plan", plan.string()});
   EXPECT_EQ(usage.exit_code, 2) << usage.output;
-  auto resume_nothing = run_command(acquire(write_plan(dir, plan_text("sim:laser?warmup_ms=0", 2, 5)), dir / "none", true));
+  auto resume_nothing =
+      run_command(acquire(write_plan(dir, plan_text("sim:laser?warmup_ms=0", 2, 5)), dir / "none", true));
   EXPECT_EQ(resume_nothing.exit_code, 1) << resume_nothing.output;
   EXPECT_NE(resume_nothing.output.find("nothing to resume"), std::string::npos) << resume_nothing.output;
 }
@@ -349,7 +351,8 @@ TEST(AcquireProcess, KilledSeriesIsContinuedByResume) {
   for (const std::string format : {"h5", "csv"}) {
     TempDir dir;
     auto text = plan_text("sim:laser?warmup_ms=0", 1, 1);
-    text.replace(text.find("repeats = 1"), 11, fmt::format("repeats = 1\nseries_frames = {}\nseries_format = \"{}\"", frames, format));
+    text.replace(text.find("repeats = 1"), 11,
+                 fmt::format("repeats = 1\nseries_frames = {}\nseries_format = \"{}\"", frames, format));
     const auto plan = write_plan(dir, text);
     const auto out = dir / "out";
     const fs::path series = out / (format == "h5" ? "PS_ex785.00nm_r001.h5" : "PS_ex785.00nm_r001.series.csv");
@@ -357,7 +360,8 @@ TEST(AcquireProcess, KilledSeriesIsContinuedByResume) {
     // Killed once a few blocks are on disk (a block of 64 frames of 2048 pixels is ~1 MB).
     const auto deadline = std::chrono::steady_clock::now() + 60s;
     std::error_code ec;
-    while (std::chrono::steady_clock::now() < deadline && !(fs::exists(series, ec) && fs::file_size(series, ec) > 3'000'000))
+    while (std::chrono::steady_clock::now() < deadline &&
+           !(fs::exists(series, ec) && fs::file_size(series, ec) > 3'000'000))
       std::this_thread::sleep_for(2ms);
     p.signal(SIGKILL);
     ASSERT_EQ(p.wait(20s), 128 + SIGKILL) << format << ": " << p.output();
@@ -366,7 +370,8 @@ TEST(AcquireProcess, KilledSeriesIsContinuedByResume) {
     auto r = run_command(acquire(plan, out, true), 120s);
     ASSERT_EQ(r.exit_code, 0) << format << ": " << r.output;
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(r.output, m, std::regex("continued " + series.filename().string() + " after its ([0-9]+) complete frames")))
+    ASSERT_TRUE(std::regex_search(
+        r.output, m, std::regex("continued " + series.filename().string() + " after its ([0-9]+) complete frames")))
         << format << ": " << r.output;
     const auto kept = std::stoul(m[1]);
     EXPECT_GT(kept, 0u) << format;
@@ -392,22 +397,25 @@ TEST(AcquireProcess, KilledSeriesIsContinuedByResume) {
     const auto out2 = other / "out";
     ChildProcess q(acquire(plan, out2, false));
     const auto until = std::chrono::steady_clock::now() + 60s;
-    while (std::chrono::steady_clock::now() < until && !fs::exists(out2 / "journal.jsonl", ec)) std::this_thread::sleep_for(2ms);
+    while (std::chrono::steady_clock::now() < until && !fs::exists(out2 / "journal.jsonl", ec))
+      std::this_thread::sleep_for(2ms);
     q.signal(SIGKILL);
     (void)q.wait(20s);
     fs::remove(out2 / series.filename(), ec);
     core::series::SeriesMetadata foreign;
     foreign.x = {500.0, 501.0, 502.0};
     foreign.integration_ms = 1;
-    auto w = core::series::open_series_writer(format == "h5" ? core::series::SeriesFormat::hdf5 : core::series::SeriesFormat::csv,
-                                              out2 / series.filename(), foreign);
+    auto w = core::series::open_series_writer(
+        format == "h5" ? core::series::SeriesFormat::hdf5 : core::series::SeriesFormat::csv, out2 / series.filename(),
+        foreign);
     ASSERT_TRUE(w) << w.error().what();
     ASSERT_TRUE((*w)->close());
     auto refused = run_command(acquire(plan, out2, true), 60s);
     EXPECT_EQ(refused.exit_code, 1) << format << ": " << refused.output;
-    EXPECT_NE(refused.output.find(series.filename().string() +
-                                  ": cannot continue the series: the file has 3 pixels, the device 2048 (move the file away"),
-              std::string::npos)
+    EXPECT_NE(
+        refused.output.find(series.filename().string() +
+                            ": cannot continue the series: the file has 3 pixels, the device 2048 (move the file away"),
+        std::string::npos)
         << format << ": " << refused.output;
   }
 }

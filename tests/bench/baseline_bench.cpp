@@ -85,9 +85,15 @@ void run_batch(benchmark::State& state, Fn fn) {
   state.counters["spectra/s"] = benchmark::Counter(64, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void BM_Arpls(benchmark::State& s) { run_single(s, [](const auto& y) { return arpls(y); }); }
-void BM_Asls(benchmark::State& s) { run_single(s, [](const auto& y) { return asls(y); }); }
-void BM_Airpls(benchmark::State& s) { run_single(s, [](const auto& y) { return airpls(y); }); }
+void BM_Arpls(benchmark::State& s) {
+  run_single(s, [](const auto& y) { return arpls(y); });
+}
+void BM_Asls(benchmark::State& s) {
+  run_single(s, [](const auto& y) { return asls(y); });
+}
+void BM_Airpls(benchmark::State& s) {
+  run_single(s, [](const auto& y) { return airpls(y); });
+}
 // The same without the final LAPACK-order solve (Fidelity::lapack_final_solve = false): what
 // bit-level agreement with pybaselines costs on top of agreement to ~1e-8 of the range.
 void BM_AslsFast(benchmark::State& s) {
@@ -100,9 +106,15 @@ void BM_ArplsFast(benchmark::State& s) {
   p.fidelity.lapack_final_solve = false;
   run_single(s, [&](const auto& y) { return arpls(y, p); });
 }
-void BM_ArplsBatch64(benchmark::State& s) { run_batch(s, [](const auto& ys) { return arpls_batch(ys); }); }
-void BM_AslsBatch64(benchmark::State& s) { run_batch(s, [](const auto& ys) { return asls_batch(ys); }); }
-void BM_AirplsBatch64(benchmark::State& s) { run_batch(s, [](const auto& ys) { return airpls_batch(ys); }); }
+void BM_ArplsBatch64(benchmark::State& s) {
+  run_batch(s, [](const auto& ys) { return arpls_batch(ys); });
+}
+void BM_AslsBatch64(benchmark::State& s) {
+  run_batch(s, [](const auto& ys) { return asls_batch(ys); });
+}
+void BM_AirplsBatch64(benchmark::State& s) {
+  run_batch(s, [](const auto& ys) { return airpls_batch(ys); });
+}
 
 }  // namespace
 

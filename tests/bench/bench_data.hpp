@@ -13,7 +13,8 @@ namespace ramanbench::bench {
 
 inline const std::optional<spectra::Spectrum>& real_spectrum() {
   static const std::optional<spectra::Spectrum> s = []() -> std::optional<spectra::Spectrum> {
-    auto r = spectra::read_spectrum(test::test_data_dir() / "raman/ramanchada2/FMNT-M_Ho785__PST10_iR785_OP03_8000msx2.txt");
+    auto r =
+        spectra::read_spectrum(test::test_data_dir() / "raman/ramanchada2/FMNT-M_Ho785__PST10_iR785_OP03_8000msx2.txt");
     if (!r) return std::nullopt;
     return std::move(*r);
   }();

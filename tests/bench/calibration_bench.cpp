@@ -64,7 +64,8 @@ void ekf2_step(benchmark::State& state) {
         const double step = 1e-6 * std::max(1.0, std::abs(a[i]));
         a[i] += step;
         b[i] -= step;
-        H[i] = (model.probability(assemble_params(x1, a), in) - model.probability(assemble_params(x1, b), in)) / (2 * step);
+        H[i] = (model.probability(assemble_params(x1, a), in) - model.probability(assemble_params(x1, b), in)) /
+               (2 * step);
       }
     } else {
       const Evaluation2 e = evaluate_ekf2(model, x1, ekf.x(), in);

@@ -103,7 +103,8 @@ void BM_LaserStatusPolling50Hz(benchmark::State& state) {
   }
   benchmark::DoNotOptimize(sink);
   // Give the poller a measurable window even for short runs.
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(300)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(300))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   stop = true;
   poller.join();

@@ -37,7 +37,7 @@ std::optional<XY> load_polystyrene() {
     const std::size_t lo = i > half ? i - half : 0;
     const std::size_t hi = std::min(s.y.size() - 1, i + half);
     corrected[i] = s.y[i] - *std::min_element(s.y.begin() + static_cast<std::ptrdiff_t>(lo),
-                                               s.y.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
+                                              s.y.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
   }
   s.y = std::move(corrected);
   return s;

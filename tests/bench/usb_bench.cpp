@@ -18,7 +18,8 @@ void run_ocean(benchmark::State& state, std::uint16_t pid, std::shared_ptr<SimSp
   SimScene scene;
   scene.sample = *find_sample("polystyrene");
   scene.laser = [] { return LaserIllumination{true, 100, 785}; };
-  auto dev = std::make_shared<SimOceanDevice>(sim_ocean::make_unit(pid == 0x1022 ? sim_ocean::usb4000() : sim_ocean::usb2000plus(), "SIM00001"), scene, clock);
+  auto dev = std::make_shared<SimOceanDevice>(
+      sim_ocean::make_unit(pid == 0x1022 ? sim_ocean::usb4000() : sim_ocean::usb2000plus(), "SIM00001"), scene, clock);
   OceanOpenOptions o;
   o.init_wait = 0ms;
   o.drain_timeout = 0ms;
@@ -32,7 +33,8 @@ void run_ocean(benchmark::State& state, std::uint16_t pid, std::shared_ptr<SimSp
     if (!f) state.SkipWithError(f.error().message.c_str());
     benchmark::DoNotOptimize(f);
   }
-  state.counters["spectra_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["spectra_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_InProcessUsb2000PlusAcquire1msVirtualTime(benchmark::State& state) {
@@ -64,7 +66,8 @@ void BM_InProcessWasatchAcquireVirtualTime(benchmark::State& state) {
     auto f = (*s)->acquire();
     benchmark::DoNotOptimize(f);
   }
-  state.counters["spectra_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["spectra_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_InProcessWasatchAcquireVirtualTime)->UseRealTime()->Unit(benchmark::kMicrosecond);
 

@@ -63,8 +63,8 @@ TEST(CameraBand, BandSumEqualsTruthWithinNoise) {
 TEST(CameraBand, TiltAndSmileCorrectionRecoverLinePositions) {
   SimCameraOptics optics;
   optics.centre_row_coeffs = {112.0, 0.02, -1.4e-5};  // the band climbs 6 rows, then falls
-  optics.line_tilt = 0.12;                             // columns per row across the band
-  optics.line_smile = 0.03;                            // columns per row^2
+  optics.line_tilt = 0.12;                            // columns per row across the band
+  optics.line_smile = 0.03;                           // columns per row^2
   SimCameraScene scene;
   scene.lamp = neon_lines();
   scene.lamp_counts_per_ms = 11;
@@ -107,7 +107,8 @@ TEST(CameraBand, TiltAndSmileCorrectionRecoverLinePositions) {
   std::vector<double> err_corr, err_uncorr;
   double worst_corr = 0, worst_uncorr = 0;
   for (std::size_t i = 0; i < columns.size(); ++i) {
-    if ((i > 0 && columns[i] - columns[i - 1] < 10) || (i + 1 < columns.size() && columns[i + 1] - columns[i] < 10)) continue;
+    if ((i > 0 && columns[i] - columns[i - 1] < 10) || (i + 1 < columns.size() && columns[i + 1] - columns[i] < 10))
+      continue;
     const auto x = static_cast<std::size_t>(std::lround(columns[i]));
     if (corrected->counts[x] < 150) continue;  // weak line: position dominated by noise
     auto pc = line_position(corrected->counts, columns[i]);

@@ -132,7 +132,8 @@ TEST(CameraFile, VideoFileThroughVideoCaptureGivesTheInMemoryBandSums) {
   auto w = write_camera_video(video, f->lit);
   if (!w && w.error().code == Errc::unsupported) RAMANBENCH_MISSING("a video encoder in OpenCV: " << w.error().message);
   ASSERT_TRUE(w) << w.error().what();
-  auto dev = open_spectrometer("camera-file://" + video.string() + "?calibration=" + (f->dir / "camera.toml").string() + "&loop=0");
+  auto dev = open_spectrometer("camera-file://" + video.string() + "?calibration=" + (f->dir / "camera.toml").string() +
+                               "&loop=0");
   ASSERT_TRUE(dev) << dev.error().what();
   ASSERT_TRUE((*dev)->set_averaging(4));
   auto a = (*dev)->acquire();
@@ -182,7 +183,8 @@ TEST(CameraFile, CorruptImageIsAClearError) {
   // A single corrupt still is refused at open, naming the file.
   auto still = open_spectrometer(file_uri(*f, "raman_001.png"));
   ASSERT_FALSE(still);
-  EXPECT_NE(still.error().message.find("raman_001.png: cannot decode image"), std::string::npos) << still.error().message;
+  EXPECT_NE(still.error().message.find("raman_001.png: cannot decode image"), std::string::npos)
+      << still.error().message;
 }
 
 TEST(CameraFile, EndOfSequenceWithoutLoopIsAnError) {
@@ -278,9 +280,11 @@ TEST(CameraCalibrationFile, ErrorsNameFileLineAndKey) {
   } cases[] = {
       {"[band]\nrows = 25\nfirst_row = 100\nfist_row = 3\n[wavelength]\ncoeffs = [792.0, 0.19]\n",
        "cam.toml:4: key 'band.fist_row': unknown key"},
-      {"[band]\nrows = 0\nfirst_row = 100\n[wavelength]\ncoeffs = [792.0, 0.19]\n", "cam.toml:2: key 'band.rows': must be 1 ... 4096"},
+      {"[band]\nrows = 0\nfirst_row = 100\n[wavelength]\ncoeffs = [792.0, 0.19]\n",
+       "cam.toml:2: key 'band.rows': must be 1 ... 4096"},
       {"[band]\nrows = 25\n[wavelength]\ncoeffs = [792.0, 0.19]\n", "needs first_row"},
-      {"[band]\nrows = 25\nfirst_row = 1\n[wavelength]\ncoeffs = [792.0]\n", "cam.toml:5: key 'wavelength.coeffs': coeffs needs 2"},
+      {"[band]\nrows = 25\nfirst_row = 1\n[wavelength]\ncoeffs = [792.0]\n",
+       "cam.toml:5: key 'wavelength.coeffs': coeffs needs 2"},
       {"[band]\nrows = 25\nfirst_row = 1\n", "missing [wavelength]"},
       {"[device]\nwidth = \"wide\"\n" + good, "cam.toml:2: key 'device.width'"},
       {"[response]\ngamma = 9\n" + good, "cam.toml:2: key 'response.gamma': must be 0.2 ... 5"},
@@ -307,8 +311,8 @@ TEST(CameraDiscovery, ListsVideoNodesWithTheirSysfsNames) {
   test::TempDir root;
   std::filesystem::create_directories(root / "dev");
   std::filesystem::create_directories(root / "sys/class/video4linux/video3");
-  std::ofstream(root / "dev/video3") << "";         // a plain file: not a V4L2 node
-  std::ofstream(root / "dev/videoX") << "";         // not videoN
+  std::ofstream(root / "dev/video3") << "";  // a plain file: not a V4L2 node
+  std::ofstream(root / "dev/videoX") << "";  // not videoN
   std::ofstream(root / "dev/video") << "";
   std::ofstream(root / "sys/class/video4linux/video3/name") << "HD USB Camera\n";
   auto list = discover_cameras(root / "dev", root / "sys");

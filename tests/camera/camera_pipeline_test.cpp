@@ -93,11 +93,12 @@ TEST(CameraPipeline, PolystyreneFrameShowsTheAstmBandsAtTheRightShift) {
   ASSERT_TRUE(bands) << bands.error().what();
   std::vector<double> residuals;
   for (const auto& b : *bands) {
-    std::printf("  %7.1f cm-1: measured %8.2f (%+.2f)\n", b.reference_cm1, b.measured_cm1, b.measured_cm1 - b.reference_cm1);
+    std::printf("  %7.1f cm-1: measured %8.2f (%+.2f)\n", b.reference_cm1, b.measured_cm1,
+                b.measured_cm1 - b.reference_cm1);
     residuals.push_back(b.measured_cm1 - b.reference_cm1);
   }
-  std::printf("polystyrene: %zu ASTM bands, RMS %.3f cm-1 (camera sampling %.2f cm-1/px at 1000 cm-1)\n",
-              bands->size(), rms(residuals), shift[601] - shift[600]);
+  std::printf("polystyrene: %zu ASTM bands, RMS %.3f cm-1 (camera sampling %.2f cm-1/px at 1000 cm-1)\n", bands->size(),
+              rms(residuals), shift[601] - shift[600]);
   EXPECT_GE(bands->size(), 8u);
   EXPECT_LT(rms(residuals), 0.5);
   for (double r : residuals) EXPECT_LT(std::fabs(r), 1.0);

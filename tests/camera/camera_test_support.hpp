@@ -63,9 +63,12 @@ inline std::optional<double> line_position(const std::vector<double>& y, double 
   const auto g = static_cast<long>(std::lround(guess));
   long best = -1;
   for (long i = g - 3; i <= g + 3; ++i)
-    if (i >= 1 && i + 1 < static_cast<long>(y.size()) && (best < 0 || y[static_cast<std::size_t>(i)] > y[static_cast<std::size_t>(best)])) best = i;
+    if (i >= 1 && i + 1 < static_cast<long>(y.size()) &&
+        (best < 0 || y[static_cast<std::size_t>(i)] > y[static_cast<std::size_t>(best)]))
+      best = i;
   if (best < 0) return std::nullopt;
-  const double a = y[static_cast<std::size_t>(best - 1)], b = y[static_cast<std::size_t>(best)], c = y[static_cast<std::size_t>(best + 1)];
+  const double a = y[static_cast<std::size_t>(best - 1)], b = y[static_cast<std::size_t>(best)],
+               c = y[static_cast<std::size_t>(best + 1)];
   if (a <= 0 || b <= 0 || c <= 0) return std::nullopt;
   const double la = std::log(a), lb = std::log(b), lc = std::log(c);
   const double den = la - 2 * lb + lc;

@@ -13,3 +13,9 @@ set_tests_properties(ci.missing_skips_outside_ci PROPERTIES ENVIRONMENT "CI=fals
 # Code and docs cite the project's own docs/ by heading, never the design inputs outside it.
 add_test(NAME ci.doc_citations COMMAND ${RAMANBENCH_PYTHON3} ${CMAKE_SOURCE_DIR}/tests/ci/check_doc_citations.py ${CMAKE_SOURCE_DIR})
 set_tests_properties(ci.doc_citations PROPERTIES LABELS ci)
+# One formatting standard: the tree is what clang-format-14 makes of it (.clang-format).
+if(RAMANBENCH_CLANG_FORMAT)
+  add_test(NAME ci.format COMMAND ${RAMANBENCH_PYTHON3} ${CMAKE_SOURCE_DIR}/tests/ci/check_format.py
+                                  ${RAMANBENCH_CLANG_FORMAT} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(ci.format PROPERTIES LABELS ci)
+endif()

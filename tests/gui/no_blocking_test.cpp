@@ -156,9 +156,10 @@ TEST(NoBlocking, MeasureFrameRateWhileStreaming) {
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double spectra_rate = static_cast<double>(bench.spectra_published() - published0) / s;
-  std::printf("[ MEASURED ] %d frames in %.3f s = %.1f frames/s; UI+snapshot work mean %.3f ms, max %.3f ms; "
-              "bench %.1f spectra/s; %llu distinct spectra shown (%.1f/s)\n",
-              frames, s, frames / s, work_ms_sum / frames, work_ms_max, spectra_rate,
-              static_cast<unsigned long long>(shown), static_cast<double>(shown) / s);
+  std::printf(
+      "[ MEASURED ] %d frames in %.3f s = %.1f frames/s; UI+snapshot work mean %.3f ms, max %.3f ms; "
+      "bench %.1f spectra/s; %llu distinct spectra shown (%.1f/s)\n",
+      frames, s, frames / s, work_ms_sum / frames, work_ms_max, spectra_rate, static_cast<unsigned long long>(shown),
+      static_cast<double>(shown) / s);
   EXPECT_GT(shown, 0u);
 }

@@ -56,10 +56,12 @@ struct Screen {
   // Draws frames until `p` holds (each frame copies the latest snapshots, as the frame loop does).
   template <class Pred>
   bool frames_until(Pred p, std::chrono::milliseconds timeout = 20000ms) {
-    return wait_until([&] {
-      driver.frames(1);
-      return p();
-    }, timeout);
+    return wait_until(
+        [&] {
+          driver.frames(1);
+          return p();
+        },
+        timeout);
   }
   [[nodiscard]] std::string at_sample() const {
     return driver.has_item("laser/at_sample") ? driver.item_rect("laser/at_sample").text : std::string{};

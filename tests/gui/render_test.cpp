@@ -58,7 +58,8 @@ bool near(const unsigned char* p, int r, int g, int b, int tol) {
 long count_near(const platform::RgbaImage& img, gui::ItemRect r, int cr, int cg, int cb, int tol) {
   long n = 0;
   for (int y = std::max(0, int(r.y0)); y < std::min(img.height, int(r.y1)); ++y)
-    for (int x = std::max(0, int(r.x0)); x < std::min(img.width, int(r.x1)); ++x) n += near(img.at(x, y), cr, cg, cb, tol);
+    for (int x = std::max(0, int(r.x0)); x < std::min(img.width, int(r.x1)); ++x)
+      n += near(img.at(x, y), cr, cg, cb, tol);
   return n;
 }
 
@@ -87,13 +88,12 @@ TEST(Render, PlotShowsTheSeriesColourAndTheBannerIsRed) {
   Scene scene;
   platform::RgbaImage img;
   bool capture = false;
-  HeadlessDriver driver([&] { scene.frame(); },
-                        DriverHooks{[&] { win->new_frame(); },
-                                    [&] {
-                                      win->render();
-                                      if (capture) img = win->read_pixels();
-                                      win->swap();
-                                    }});
+  HeadlessDriver driver([&] { scene.frame(); }, DriverHooks{[&] { win->new_frame(); },
+                                                            [&] {
+                                                              win->render();
+                                                              if (capture) img = win->read_pixels();
+                                                              win->swap();
+                                                            }});
   driver.frames(3);
   capture = true;
   driver.frames(1);

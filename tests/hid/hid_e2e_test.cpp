@@ -184,8 +184,10 @@ TEST_F(HidE2e, RoundTripsThroughHidapiAndUmockdev) {
   const auto t0 = Steady::now();
   for (int i = 0; i < k_n; ++i) ASSERT_TRUE(m->temperature_c()) << i;
   const double ms = std::chrono::duration<double, std::milli>(Steady::now() - t0).count();
-  std::printf("%d request/reply round trips through hidapi + umockdev: %.1f ms (%.3f ms each, 1 ms of it the "
-              "simulated device's reply time)\n", k_n, ms, ms / k_n);
+  std::printf(
+      "%d request/reply round trips through hidapi + umockdev: %.1f ms (%.3f ms each, 1 ms of it the "
+      "simulated device's reply time)\n",
+      k_n, ms, ms / k_n);
 }
 
 TEST_F(HidE2e, DevicesAndPowerMeterCommandsSeeTheSensor) {
@@ -198,12 +200,14 @@ TEST_F(HidE2e, DevicesAndPowerMeterCommandsSeeTheSensor) {
   EXPECT_NE(out.find("model: PWR-SEN-6GHS+\nserial: 11911290029"), std::string::npos) << out;
   std::tie(rc, out) = run(bin + " power-meter --uri hid://20ce:0011 read --count 3 --wavelength-nm 532");
   EXPECT_EQ(rc, 0) << out;
-  EXPECT_NE(out.find(" mW (19.03 dBm) [PWR-SEN-6GHS+ low-noise, word 532]"), std::string::npos) << out;  // 0.8 x 100 + 0.05 mW
+  EXPECT_NE(out.find(" mW (19.03 dBm) [PWR-SEN-6GHS+ low-noise, word 532]"), std::string::npos)
+      << out;  // 0.8 x 100 + 0.05 mW
   EXPECT_EQ(g_world->sensor->calibration_word(), 532);
   g_world->sensor->with_faults([](SimPowerFaults& f) { f.garbage_next = 1; });
   std::tie(rc, out) = run(bin + " power-meter --uri hid://20ce:0011 info");
   EXPECT_EQ(rc, 1) << out;
-  EXPECT_NE(out.find("error: power meter hid://20ce:0011: reply to command 104: byte 1 is 0x07"), std::string::npos) << out;
+  EXPECT_NE(out.find("error: power meter hid://20ce:0011: reply to command 104: byte 1 is 0x07"), std::string::npos)
+      << out;
 }
 
 int main(int argc, char** argv) {
@@ -222,10 +226,13 @@ int main(int argc, char** argv) {
   o.coupling = 0.8;
   o.offset_mw = 0.05;
   o.noise_mw = 0.01;
-  world.sensor = std::make_shared<SimPowerSensor>(o, [] {
-    std::lock_guard lock(g_world->laser_mutex);
-    return g_world->laser;
-  }, make_steady_sim_clock());
+  world.sensor = std::make_shared<SimPowerSensor>(
+      o,
+      [] {
+        std::lock_guard lock(g_world->laser_mutex);
+        return g_world->laser;
+      },
+      make_steady_sim_clock());
   world.mock = std::make_unique<hidtest::UmockdevHidDevice>(world.testbed, world.sensor);
   const int rc = RUN_ALL_TESTS();
   world.mock.reset();

@@ -78,7 +78,8 @@ std::string umockdev_hid_description(const SimPowerSensor& sensor, int generatio
   o << "P: " << n.usb << "\n"
     << "E: DEVTYPE=usb_device\nE: SUBSYSTEM=usb\nE: BUSNUM=001\nE: DEVNUM=" << 10 + generation << "\n"
     << "A: idVendor=20ce\\n\nA: idProduct=0011\\n\nA: bcdDevice=" << rel << "\\n\n"
-    << "A: manufacturer=" << d.manufacturer << "\\n\nA: product=" << d.product << "\\n\nA: serial=" << d.serial << "\\n\n"
+    << "A: manufacturer=" << d.manufacturer << "\\n\nA: product=" << d.product << "\\n\nA: serial=" << d.serial
+    << "\\n\n"
     << "A: busnum=1\\n\nA: devnum=" << 10 + generation << "\\n\nA: speed=12\\n\n\n"
     << "P: " << intf << "\n"
     << "E: DEVTYPE=usb_interface\nE: SUBSYSTEM=usb\nE: INTERFACE=3/0/0\n"
@@ -86,7 +87,8 @@ std::string umockdev_hid_description(const SimPowerSensor& sensor, int generatio
     << "P: " << hid << "\n"
     << "E: SUBSYSTEM=hid\nE: HID_ID=0003:000020CE:00000011\nE: HID_NAME=" << d.manufacturer << " " << d.product << "\n"
     << "E: HID_UNIQ=" << d.serial << "\nE: HID_PHYS=usb-0000:00:14.0-" << n.port << "/input0\n"
-    << "H: report_descriptor=" << hex(SimPowerSensor::report_descriptor()) << "\n\n"
+    << "H: report_descriptor=" << hex(SimPowerSensor::report_descriptor())
+    << "\n\n"
     // No N: line: the node is a pty this mock owns, linked in by plug().
     << "P: " << hid << "/hidraw/" << n.hidraw << "\n"
     << "E: DEVNAME=/dev/" << n.hidraw << "\nE: SUBSYSTEM=hidraw\n"
@@ -161,8 +163,9 @@ struct UmockdevHidDevice::Impl {
       }
       case 0x04:    // HIDIOCGRAWNAME(len)
       case 0x05: {  // HIDIOCGRAWPHYS(len)
-        const std::string text = _IOC_NR(request) == 0x04 ? d.manufacturer + " " + d.product
-                                                          : "usb-0000:00:14.0-" + std::to_string(names_for(generation).port) + "/input0";
+        const std::string text = _IOC_NR(request) == 0x04
+                                     ? d.manufacturer + " " + d.product
+                                     : "usb-0000:00:14.0-" + std::to_string(names_for(generation).port) + "/input0";
         std::vector<char> buf(_IOC_SIZE(request), 0);
         std::memcpy(buf.data(), text.data(), std::min(text.size(), buf.size() - 1));
         return reply_bytes(client, buf.data(), buf.size(), static_cast<int>(std::min(text.size() + 1, buf.size())));
@@ -185,7 +188,8 @@ struct UmockdevHidDevice::Impl {
           continue;
         }
         if (r.status == SimHidRead::Status::pending)
-          wait = std::clamp<std::chrono::nanoseconds>(r.ready_at - sensor->clock().now(), std::chrono::nanoseconds(0), wait);
+          wait = std::clamp<std::chrono::nanoseconds>(r.ready_at - sensor->clock().now(), std::chrono::nanoseconds(0),
+                                                      wait);
         break;
       }
       const timespec ts{static_cast<time_t>(wait.count() / 1000000000), static_cast<long>(wait.count() % 1000000000)};

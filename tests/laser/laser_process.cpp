@@ -53,7 +53,8 @@ std::optional<std::string> ChildProcess::read_line(std::chrono::milliseconds tim
       buffer_.erase(0, nl + 1);
       return line;
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0 || out_fd_ < 0) return std::nullopt;
     pollfd p{out_fd_, POLLIN, 0};
     if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
@@ -105,12 +106,11 @@ RunResult run_command(const std::vector<std::string>& argv, std::chrono::millise
   ChildProcess p(argv);
   RunResult r;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline && p.read_line(std::chrono::milliseconds(50))) {
-  }
-  auto code = p.wait(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
+  while (std::chrono::steady_clock::now() < deadline && p.read_line(std::chrono::milliseconds(50))) {}
+  auto code =
+      p.wait(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
   r.exit_code = code.value_or(-1);
-  while (p.read_line(std::chrono::milliseconds(1))) {
-  }
+  while (p.read_line(std::chrono::milliseconds(1))) {}
   r.output = p.output();
   return r;
 }

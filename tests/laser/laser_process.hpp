@@ -42,6 +42,7 @@ struct RunResult {
   int exit_code = -1;
   std::string output;
 };
-RunResult run_command(const std::vector<std::string>& argv, std::chrono::milliseconds timeout = std::chrono::seconds(10));
+RunResult run_command(const std::vector<std::string>& argv,
+                      std::chrono::milliseconds timeout = std::chrono::seconds(10));
 
 }  // namespace ramanbench::test

@@ -103,7 +103,8 @@ TEST(LaserProcess, CliAndMbpollBothControlTheSimulator) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   s = laser(sim.uri, {"status", "--json"});
   EXPECT_TRUE(s.output.find("\"state\":\"WARMUP\"") != std::string::npos ||
-              s.output.find("\"state\":\"EMITTING\"") != std::string::npos) << s.output;
+              s.output.find("\"state\":\"EMITTING\"") != std::string::npos)
+      << s.output;
   auto off = laser(sim.uri, {"off"});
   ASSERT_EQ(off.exit_code, 0) << off.output;
   EXPECT_EQ(sim.state_and_faults().first, k_armed);
@@ -112,7 +113,7 @@ TEST(LaserProcess, CliAndMbpollBothControlTheSimulator) {
   EXPECT_NE(r.exit_code, 0) << r.output;
   r = run_command(mbpoll(sim.port, {"-t", "3", "-r", "0", "-c", "8", "127.0.0.1"}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(r.output.find("[9]"), std::string::npos) << r.output;  // only 8 asked for: no IR9
+  EXPECT_EQ(r.output.find("[9]"), std::string::npos) << r.output;       // only 8 asked for: no IR9
   EXPECT_NE(r.output.find("[0]: \t1"), std::string::npos) << r.output;  // ARMED
   sim.proc->signal(SIGTERM);
   EXPECT_EQ(sim.proc->wait(5s), 0);
@@ -220,7 +221,8 @@ TEST(LaserProcess, SimulatorOverRtuPty) {
   EXPECT_EQ(s.exit_code, 0) << s.output;
   EXPECT_NE(s.output.find("\"state\":\"ARMED\""), std::string::npos) << s.output;
   if (!std::string(MBPOLL_BIN).empty()) {
-    auto r = run_command({MBPOLL_BIN, "-m", "rtu", "-b", "115200", "-P", "none", "-0", "-1", "-o", "1", "-t", "3", "-r", "9", link});
+    auto r = run_command(
+        {MBPOLL_BIN, "-m", "rtu", "-b", "115200", "-P", "none", "-0", "-1", "-o", "1", "-t", "3", "-r", "9", link});
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("[9]: \t1"), std::string::npos) << r.output;  // MAP_VERSION over RTU
   }
@@ -232,7 +234,8 @@ TEST(LaserProcess, SimulatorOverRtuPty) {
 // The project's driver against a third-party server (pymodbus) with the same map.
 TEST(LaserProcess, DriverAgainstPymodbusServer) {
   if (std::string(PYTHON3_BIN).empty() || run_command({PYTHON3_BIN, "-c", "import pymodbus"}).exit_code != 0)
-    RAMANBENCH_MISSING("a working pymodbus in " << PYTHON3_BIN << " (python3-pymodbus python3-serial python3-serial-asyncio)");
+    RAMANBENCH_MISSING("a working pymodbus in " << PYTHON3_BIN
+                                                << " (python3-pymodbus python3-serial python3-serial-asyncio)");
   ChildProcess py({PYTHON3_BIN, PYMODBUS_SERVER});
   auto line = py.wait_for("port ", 10s);
   ASSERT_TRUE(line) << py.output();
@@ -302,7 +305,8 @@ TEST(LaserProcess, HostNamesResolveOnBothSides) {
   ASSERT_GT(by_name.port, 0) << by_name.proc->output();
   EXPECT_EQ(by_name.proc->output().find("localhost"), std::string::npos) << by_name.proc->output();
   EXPECT_TRUE(by_name.host.starts_with("127.") || by_name.host == "[::1]") << by_name.host;
-  auto s = laser("modbus-tcp://localhost:" + std::to_string(by_name.port) + "?unit=1&profile=ramanbench-laser", {"status"});
+  auto s =
+      laser("modbus-tcp://localhost:" + std::to_string(by_name.port) + "?unit=1&profile=ramanbench-laser", {"status"});
   ASSERT_EQ(s.exit_code, 0) << s.output;
   EXPECT_NE(s.output.find("state ARMED"), std::string::npos) << s.output;
 

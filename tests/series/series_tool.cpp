@@ -30,7 +30,9 @@ bool dump(const std::string& path, const std::vector<T>& v) {
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: ramanbench_series_tool write OUT FRAMES PIXELS | expect PREFIX FRAMES PIXELS | stream OUT PIXELS\n");
+  std::fprintf(
+      stderr,
+      "usage: ramanbench_series_tool write OUT FRAMES PIXELS | expect PREFIX FRAMES PIXELS | stream OUT PIXELS\n");
   return 2;
 }
 
@@ -84,7 +86,8 @@ int main(int argc, char** argv) {
   for (std::uint64_t s = first; stream || s < frames; ++s) {
     auto r = rec.push(known_frame(s, pixels).view());
     if (!r || *r == PushOutcome::dropped) {
-      std::fprintf(stderr, "frame %llu: %s\n", static_cast<unsigned long long>(s), r ? "dropped" : r.error().what().c_str());
+      std::fprintf(stderr, "frame %llu: %s\n", static_cast<unsigned long long>(s),
+                   r ? "dropped" : r.error().what().c_str());
       return 1;
     }
     if (stream) {

@@ -45,8 +45,9 @@ std::unique_ptr<Spectrometer> open_ocean(std::uint16_t pid) {
 }
 
 void reset_faults() {
-  for (SimUsbDevice* d : {static_cast<SimUsbDevice*>(g_world->usb2000.get()), static_cast<SimUsbDevice*>(g_world->usb4000.get()),
-                          static_cast<SimUsbDevice*>(g_world->wasatch.get())}) {
+  for (SimUsbDevice* d :
+       {static_cast<SimUsbDevice*>(g_world->usb2000.get()), static_cast<SimUsbDevice*>(g_world->usb4000.get()),
+        static_cast<SimUsbDevice*>(g_world->wasatch.get())}) {
     d->with_faults([](SimFaults& f) { f = SimFaults{}; });
     d->set_unplugged(false);
   }
@@ -237,9 +238,11 @@ TEST_F(UsbE2e, WasatchLaserEnableReadsBackThroughLibusb) {
 
 TEST_F(UsbE2e, CheckedInDescriptionsMatchTheSimulators) {
   const std::string dir = RAMANBENCH_USB_DATA_DIR;
-  EXPECT_EQ(usbtest::read_text_file(dir + "/usb2000plus.umockdev"), usbtest::umockdev_description(*g_world->usb2000, 1, 2));
+  EXPECT_EQ(usbtest::read_text_file(dir + "/usb2000plus.umockdev"),
+            usbtest::umockdev_description(*g_world->usb2000, 1, 2));
   EXPECT_EQ(usbtest::read_text_file(dir + "/usb4000.umockdev"), usbtest::umockdev_description(*g_world->usb4000, 2, 3));
-  EXPECT_EQ(usbtest::read_text_file(dir + "/wasatch-785.umockdev"), usbtest::umockdev_description(*g_world->wasatch, 3, 4));
+  EXPECT_EQ(usbtest::read_text_file(dir + "/wasatch-785.umockdev"),
+            usbtest::umockdev_description(*g_world->wasatch, 3, 4));
 }
 
 int main(int argc, char** argv) {
@@ -258,11 +261,14 @@ int main(int argc, char** argv) {
   SimScene scene;
   scene.sample = *find_sample("polystyrene");
   scene.laser = [] { return LaserIllumination{true, 100, 785}; };
-  world.usb2000 = std::make_shared<SimOceanDevice>(sim_ocean::make_unit(sim_ocean::usb2000plus(), "USB2+F0001"), scene, clock);
-  world.usb4000 = std::make_shared<SimOceanDevice>(sim_ocean::make_unit(sim_ocean::usb4000(), "USB4C0001"), scene, clock);
+  world.usb2000 =
+      std::make_shared<SimOceanDevice>(sim_ocean::make_unit(sim_ocean::usb2000plus(), "USB2+F0001"), scene, clock);
+  world.usb4000 =
+      std::make_shared<SimOceanDevice>(sim_ocean::make_unit(sim_ocean::usb4000(), "USB4C0001"), scene, clock);
   SimScene wscene;
   wscene.sample = *find_sample("polystyrene");
-  world.wasatch = std::make_shared<SimWasatchDevice>(sim_wasatch::make_unit(sim_wasatch::wasatch_785_fields()), wscene, clock);
+  world.wasatch =
+      std::make_shared<SimWasatchDevice>(sim_wasatch::make_unit(sim_wasatch::wasatch_785_fields()), wscene, clock);
   const std::string dir = RAMANBENCH_USB_DATA_DIR;
   struct Entry {
     std::shared_ptr<SimUsbDevice> dev;

@@ -34,7 +34,8 @@ void BM_LibusbUmockdevUsb2000PlusAcquire1ms(benchmark::State& state) {
     benchmark::DoNotOptimize(f);
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["spectra_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["spectra_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_LibusbUmockdevUsb2000PlusAcquire1ms)->UseRealTime()->Unit(benchmark::kMillisecond);
 
@@ -49,7 +50,8 @@ void BM_LibusbUmockdevWasatchAcquire3ms(benchmark::State& state) {
     if (!f) state.SkipWithError(f.error().message.c_str());
     benchmark::DoNotOptimize(f);
   }
-  state.counters["spectra_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["spectra_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_LibusbUmockdevWasatchAcquire3ms)->UseRealTime()->Unit(benchmark::kMillisecond);
 
@@ -67,11 +69,15 @@ int main(int argc, char** argv) {
   SimScene scene;
   scene.sample = *find_sample("polystyrene");
   scene.laser = [] { return LaserIllumination{true, 100, 785}; };
-  g_ocean = std::make_shared<SimOceanDevice>(sim_ocean::make_unit(sim_ocean::usb2000plus(), "USB2+F0001"), scene, clock);
-  g_wasatch = std::make_shared<SimWasatchDevice>(sim_wasatch::make_unit(sim_wasatch::wasatch_785_fields()), scene, clock);
+  g_ocean =
+      std::make_shared<SimOceanDevice>(sim_ocean::make_unit(sim_ocean::usb2000plus(), "USB2+F0001"), scene, clock);
+  g_wasatch =
+      std::make_shared<SimWasatchDevice>(sim_wasatch::make_unit(sim_wasatch::wasatch_785_fields()), scene, clock);
   {
-    ramanbench::usbtest::UmockdevUsbDevice a(testbed, g_ocean, ramanbench::usbtest::umockdev_description(*g_ocean, 1, 2), 2);
-    ramanbench::usbtest::UmockdevUsbDevice b(testbed, g_wasatch, ramanbench::usbtest::umockdev_description(*g_wasatch, 3, 4), 4);
+    ramanbench::usbtest::UmockdevUsbDevice a(testbed, g_ocean,
+                                             ramanbench::usbtest::umockdev_description(*g_ocean, 1, 2), 2);
+    ramanbench::usbtest::UmockdevUsbDevice b(testbed, g_wasatch,
+                                             ramanbench::usbtest::umockdev_description(*g_wasatch, 3, 4), 4);
     if (!a.ok() || !b.ok()) return 1;
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();

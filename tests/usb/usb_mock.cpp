@@ -62,7 +62,7 @@ struct UmockdevUsbDevice::Impl {
   std::shared_ptr<SimUsbDevice> device;
   std::string devnode;
   std::string description;
-  std::string syspath;  // /sys + the description's P: path
+  std::string syspath;                // /sys + the description's P: path
   std::atomic<bool> attached{false};  // in the testbed; a removed device answers ENODEV, as the kernel does
   std::mutex mutex;
   std::list<Urb> urbs;
@@ -98,7 +98,8 @@ struct UmockdevUsbDevice::Impl {
       return finish_with(u, std::min(w_length, room), 0);
     }
     if ((u.endpoint & 0x80) == 0) {
-      auto r = device->bulk_out(u.endpoint, std::span<const std::uint8_t>(buf, buf ? static_cast<std::size_t>(u.buffer_length) : 0));
+      auto r = device->bulk_out(
+          u.endpoint, std::span<const std::uint8_t>(buf, buf ? static_cast<std::size_t>(u.buffer_length) : 0));
       if (!r) return finish_with(u, 0, urb_status_of(r.error().code));
       return finish_with(u, static_cast<std::size_t>(u.buffer_length), 0);
     }
@@ -153,7 +154,7 @@ struct UmockdevUsbDevice::Impl {
         }
         return TRUE;
       case USBDEVFS_GETDRIVER:
-      case USBDEVFS_IOCTL:  // (disconnect a kernel driver)
+      case USBDEVFS_IOCTL:                                    // (disconnect a kernel driver)
         umockdev_ioctl_client_complete(client, -1, ENODATA);  // no kernel driver bound
         return TRUE;
       case USBDEVFS_SUBMITURB: return submit(client, arg, gone);
@@ -171,9 +172,7 @@ struct UmockdevUsbDevice::Impl {
       }
       case USBDEVFS_REAPURB:
       case USBDEVFS_REAPURBNDELAY: return reap(client, arg, gone);
-      default:
-        umockdev_ioctl_client_complete(client, -1, ENOTTY);
-        return TRUE;
+      default: umockdev_ioctl_client_complete(client, -1, ENOTTY); return TRUE;
     }
   }
 
@@ -200,7 +199,8 @@ struct UmockdevUsbDevice::Impl {
     u.endpoint = urb.endpoint;
     u.buffer_length = urb.buffer_length;
     if (urb.buffer_length > 0) {
-      u.buffer = umockdev_ioctl_data_resolve(ud, offsetof(usbdevfs_urb, buffer), static_cast<gsize>(urb.buffer_length), &err);
+      u.buffer =
+          umockdev_ioctl_data_resolve(ud, offsetof(usbdevfs_urb, buffer), static_cast<gsize>(urb.buffer_length), &err);
       if (!u.buffer) {
         g_object_unref(ud);
         return fail_resolve(client, err);
@@ -248,7 +248,8 @@ struct UmockdevUsbDevice::Impl {
       urb.status = u.discarded && !u.finished ? -ENOENT : u.status;
       urb.actual_length = u.discarded && !u.finished ? 0 : u.actual;
       // Keep the (local) buffer pointer as umockdev set it; only the result fields change.
-      std::memcpy(reinterpret_cast<char*>(u.urb_data->data) + offsetof(usbdevfs_urb, status), &urb.status, sizeof urb.status);
+      std::memcpy(reinterpret_cast<char*>(u.urb_data->data) + offsetof(usbdevfs_urb, status), &urb.status,
+                  sizeof urb.status);
       std::memcpy(reinterpret_cast<char*>(u.urb_data->data) + offsetof(usbdevfs_urb, actual_length), &urb.actual_length,
                   sizeof urb.actual_length);
       GError* err = nullptr;

@@ -99,8 +99,12 @@ Result<void> draw_chart(cv::Mat& img, cv::Rect area, const Chart& c) {
   const double scale = std::clamp(area.height / 700.0, 0.45, 1.0);
   const int left = static_cast<int>(95 * scale + 10), bottom = static_cast<int>(70 * scale + 8);
   const int top = static_cast<int>(45 * scale + 8), right = static_cast<int>(25 * scale + 5);
-  Frame f{cv::Rect(area.x + left, area.y + top, area.width - left - right, area.height - top - bottom), x0, x1, y0,
-          y1, c.log_y};
+  Frame f{cv::Rect(area.x + left, area.y + top, area.width - left - right, area.height - top - bottom),
+          x0,
+          x1,
+          y0,
+          y1,
+          c.log_y};
   const Rgb ink{30, 30, 30}, grid{225, 225, 225};
   const double fs = 0.5 * scale + 0.1;
 
@@ -237,7 +241,8 @@ Result<void> encode_png(const std::filesystem::path& path, const cv::Mat& img) {
 }  // namespace
 
 Rgb Image::at(int x, int y) const {
-  const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+  const std::size_t i =
+      (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
   return {rgb[i], rgb[i + 1], rgb[i + 2]};
 }
 
@@ -249,7 +254,8 @@ Result<Image> render_chart(const Chart& chart, int width_px, int height_px) {
   for (int y = 0; y < height_px; ++y)
     for (int x = 0; x < width_px; ++x) {
       const auto& p = img.at<cv::Vec3b>(y, x);
-      const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width_px) + static_cast<std::size_t>(x)) * 3;
+      const std::size_t i =
+          (static_cast<std::size_t>(y) * static_cast<std::size_t>(width_px) + static_cast<std::size_t>(x)) * 3;
       out.rgb[i] = p[2];
       out.rgb[i + 1] = p[1];
       out.rgb[i + 2] = p[0];

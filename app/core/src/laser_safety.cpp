@@ -31,7 +31,8 @@ Result<void> LaserSafety::request_emission(instruments::LaserSource& laser) {
   }
   const auto v = may_emit(*st, laser.identity().has_interlock);
   if (!v.allowed) return fail(Errc::safety, fmt::format("{}: emission refused: {}", laser.name(), v.reason));
-  if (!lease_valid()) return fail(Errc::safety, fmt::format("{}: emission refused: application lease expired", laser.name()));
+  if (!lease_valid())
+    return fail(Errc::safety, fmt::format("{}: emission refused: application lease expired", laser.name()));
   emission_requested_ = true;
   if (auto e = laser.enable_emission(); !e) {
     (void)force_off(laser, e.error().message);

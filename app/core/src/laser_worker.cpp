@@ -8,8 +8,11 @@
 
 namespace ramanbench::core {
 
-LaserWorker::LaserWorker(std::unique_ptr<instruments::LaserSource> laser, instruments::Clock& clock, LaserWorkerOptions options)
-    : laser_(std::move(laser)), options_(options), safety_(clock, options.lease),
+LaserWorker::LaserWorker(std::unique_ptr<instruments::LaserSource> laser, instruments::Clock& clock,
+                         LaserWorkerOptions options)
+    : laser_(std::move(laser)),
+      options_(options),
+      safety_(clock, options.lease),
       snapshot_(std::make_shared<LaserSnapshot>()) {}
 
 LaserWorker::~LaserWorker() { stop(); }
@@ -37,12 +40,15 @@ Result<instruments::LaserStatus> LaserWorker::stop_verified() {
     } else {
       const auto off = safety_.force_off(*laser_, "worker stopped");
       auto st = laser_->status();
-      if (!off) final_state_ = tl::unexpected(off.error());
-      else if (!st) final_state_ = tl::unexpected(st.error());
+      if (!off)
+        final_state_ = tl::unexpected(off.error());
+      else if (!st)
+        final_state_ = tl::unexpected(st.error());
       else if (st->state == instruments::LaserState::emitting || st->state == instruments::LaserState::warmup)
         final_state_ = fail(Errc::safety, fmt::format("the laser still reports {} after the off command",
                                                       instruments::to_string(st->state)));
-      else final_state_ = *st;
+      else
+        final_state_ = *st;
       laser_->disconnect();
     }
   }

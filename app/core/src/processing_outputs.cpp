@@ -30,7 +30,8 @@ nlohmann::json config_json(const spectra::PipelineConfig& c) {
   if (!c.electric_dark_pixels.empty()) j["electric_dark_pixels"] = c.electric_dark_pixels;
   if (c.nonlinearity) j["nonlinearity_coeffs"] = c.nonlinearity->coeffs;
   if (c.despike)
-    j["despike"] = {{"threshold", c.despike->threshold}, {"window", c.despike->window_half_width},
+    j["despike"] = {{"threshold", c.despike->threshold},
+                    {"window", c.despike->window_half_width},
                     {"max_spike_width", c.despike->max_spike_width}};
   if (c.standard) j["xaxis"] = {{"standard", c.standard->name}, {"order", c.standard_order}};
   if (c.crop) j["crop"] = {c.crop->first, c.crop->second};
@@ -77,8 +78,8 @@ Result<TimedResult> run_timed(const spectra::Spectrum& input, const spectra::Pip
     if (begin) {
       stage_start = clock::now();
     } else {
-      out.timings.push_back({std::string(stage),
-                             std::chrono::duration<double, std::milli>(clock::now() - stage_start).count()});
+      out.timings.push_back(
+          {std::string(stage), std::chrono::duration<double, std::milli>(clock::now() - stage_start).count()});
     }
   };
   auto r = spectra::run_pipeline(input, config, observer);
@@ -103,7 +104,8 @@ std::string format_peaks_csv(const spectra::PipelineResult& r) {
   // fit_status: empty without a fit, "ok", or why the fit columns are empty or need care
   // (peak_fit.hpp); it never holds a comma.
   std::string s =
-      "index,position,height,prominence,width,left_ips,right_ips,fit_center,fit_fwhm,fit_height,fit_area,snr,fit_status\n";
+      "index,position,height,prominence,width,left_ips,right_ips,fit_center,fit_fwhm,fit_height,fit_area,snr,fit_"
+      "status\n";
   for (const auto& p : r.peaks) {
     s += fmt::format("{},{},{},{},{},{},{},", p.index, format_double(p.position), format_double(p.height),
                      format_double(p.prominence), format_double(p.width), format_double(p.left_ips),

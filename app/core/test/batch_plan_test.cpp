@@ -97,7 +97,8 @@ TEST(BatchPlan, GoodPlanLoadsWithItsValues) {
 
 TEST(BatchPlan, HashIgnoresCommentsAndInstrumentsButNotWhatIsTaken) {
   auto a = load_plan_text(k_good, "a.toml");
-  auto b = load_plan_text(replace(replace(k_good, "# a comment", "# another"), "sim:laser", "modbus-tcp://127.0.0.1:1502"), "b.toml");
+  auto b = load_plan_text(
+      replace(replace(k_good, "# a comment", "# another"), "sim:laser", "modbus-tcp://127.0.0.1:1502"), "b.toml");
   auto c = load_plan_text(replace(k_good, "repeats = 3", "repeats = 4"), "c.toml");
   auto d = load_plan_text(replace(k_good, "lam = 1e6", "lam = 1e5"), "d.toml");
   ASSERT_TRUE(a && b && c && d);

@@ -28,7 +28,8 @@ namespace {
 
 std::filesystem::path profiles() { return test::test_data_dir().parent_path().parent_path() / "assets" / "devices"; }
 
-std::string plan_text(const std::string& laser, const std::string& spectrometer, int repeats, const std::string& extra_sample = "") {
+std::string plan_text(const std::string& laser, const std::string& spectrometer, int repeats,
+                      const std::string& extra_sample = "") {
   return fmt::format(R"([plan]
 name = "t"
 [instruments]
@@ -115,8 +116,9 @@ struct TcpLaser {
 
 TEST(BatchRunner, FullSimulatedRunWritesEverySpectrumWithItsMetadata) {
   test::TempDir dir;
-  auto plan = load(plan_text("sim:laser?warmup_ms=0", "sim:usb2000plus?sample=polystyrene", 3,
-                             "[[sample]]\nname = \"PS-b\"\nexcitation_nm = 790\npower_mw = 30\nrepeats = 2\nintegration_ms = 10\n"));
+  auto plan = load(
+      plan_text("sim:laser?warmup_ms=0", "sim:usb2000plus?sample=polystyrene", 3,
+                "[[sample]]\nname = \"PS-b\"\nexcitation_nm = 790\npower_mw = 30\nrepeats = 2\nintegration_ms = 10\n"));
   std::vector<Progress> seen;
   auto o = options(dir.path());
   o.on_progress = [&](const Progress& p) { seen.push_back(p); };
@@ -249,7 +251,7 @@ TEST(BatchRunner, PowerAtSampleIsRecordedAndRegulatedToTheTarget) {
   ASSERT_EQ(rows->size(), 3u);
   for (const auto& r : *rows) {
     ASSERT_TRUE(r.power_at_sample_mw);
-    EXPECT_NEAR(*r.power_at_sample_mw, 30, 30 * 0.01 + 0.07) << r.file;      // tolerance + the 0.1 mW register step
+    EXPECT_NEAR(*r.power_at_sample_mw, 30, 30 * 0.01 + 0.07) << r.file;  // tolerance + the 0.1 mW register step
     EXPECT_NEAR(r.power_mw, 30 / transmission, 0.03 * 30 / transmission) << r.file;  // 47.6 mW, not the plan's 60
   }
   EXPECT_GE(readings, 4);
@@ -331,7 +333,8 @@ TEST(BatchRunner, SimulatedSpectrometerSetUpForAnotherExcitation) {
   ASSERT_EQ(wl.size(), 2048u);
   EXPECT_NEAR(wl.front(), 320, 1e-9);
   EXPECT_NEAR(wl.back(), 420, 1e-4);  // the EEPROM keeps the coefficients as text
-  for (const char* bad : {"sim:usb2000plus?range_nm=420:320", "sim:usb2000plus?range_nm=abc", "sim:wasatch-785?range_nm=800:900"}) {
+  for (const char* bad :
+       {"sim:usb2000plus?range_nm=420:320", "sim:usb2000plus?range_nm=abc", "sim:wasatch-785?range_nm=800:900"}) {
     auto b = instruments::open_spectrometer(bad, {});
     ASSERT_FALSE(b) << bad;
     EXPECT_NE(b.error().message.find("range_nm"), std::string::npos) << b.error().message;
@@ -398,7 +401,8 @@ TEST(BatchRunner, BadPowerMeterUriFailsBeforeAnythingMoves) {
   text.insert(text.find("spectrometer = "), "power_meter = \"sim:power-meter?coupling=7\"\n");
   auto rep = run_plan(load(text), options(dir.path()));
   ASSERT_FALSE(rep);
-  EXPECT_NE(rep.error().message.find("power meter 'sim:power-meter?coupling=7'"), std::string::npos) << rep.error().message;
+  EXPECT_NE(rep.error().message.find("power meter 'sim:power-meter?coupling=7'"), std::string::npos)
+      << rep.error().message;
   EXPECT_FALSE(laser.server.emission_enable());
   EXPECT_FALSE(std::filesystem::exists(dir / "summary.csv"));
 }
@@ -410,7 +414,8 @@ TEST(BatchRunner, BadPowerMeterUriFailsBeforeAnythingMoves) {
 TEST(BatchRunner, SeriesModeStreamsEachStepIntoOneFile) {
   TcpLaser laser;
   test::TempDir dir;
-  std::string text = plan_text(laser.uri, "sim:usb2000plus?sample=polystyrene", 2, "series_frames = 300\naccumulations = 1\nintegration_ms = 1\n");
+  std::string text = plan_text(laser.uri, "sim:usb2000plus?sample=polystyrene", 2,
+                               "series_frames = 300\naccumulations = 1\nintegration_ms = 1\n");
   for (const char* fmt_name : {"h5", "csv"}) {
     std::string t = text;
     if (std::string(fmt_name) == "csv") t.insert(t.find("series_frames"), "series_format = \"csv\"\n");
@@ -440,10 +445,13 @@ TEST(BatchRunner, SeriesModeStreamsEachStepIntoOneFile) {
 }
 
 TEST(BatchRunner, SeriesModeNeedsSingleExposures) {
-  auto p = load_plan_text(plan_text("sim:laser", "sim:usb2000plus", 1, "series_frames = 10\naccumulations = 4\n"), "s.toml");
+  auto p =
+      load_plan_text(plan_text("sim:laser", "sim:usb2000plus", 1, "series_frames = 10\naccumulations = 4\n"), "s.toml");
   ASSERT_FALSE(p);
   EXPECT_NE(p.error().message.find("series_frames"), std::string::npos) << p.error().message;
-  auto q = load_plan_text(plan_text("sim:laser", "sim:usb2000plus", 1, "series_frames = 10\nseries_format = \"xls\"\naccumulations = 1\n"), "s.toml");
+  auto q = load_plan_text(
+      plan_text("sim:laser", "sim:usb2000plus", 1, "series_frames = 10\nseries_format = \"xls\"\naccumulations = 1\n"),
+      "s.toml");
   ASSERT_FALSE(q);
   EXPECT_NE(q.error().message.find("s.toml:"), std::string::npos) << q.error().message;
   EXPECT_NE(q.error().message.find("series_format"), std::string::npos) << q.error().message;
@@ -456,8 +464,8 @@ TEST(BatchRunner, SeriesModeNeedsSingleExposures) {
 TEST(BatchRunner, LongSeriesRenewsTheLeaseAndEndsWhenTheLaserStops) {
   TcpLaser laser;
   test::TempDir dir;
-  const std::string text =
-      plan_text(laser.uri, "sim:usb2000plus?sample=polystyrene", 1, "series_frames = 3000\naccumulations = 1\nintegration_ms = 1\n");
+  const std::string text = plan_text(laser.uri, "sim:usb2000plus?sample=polystyrene", 1,
+                                     "series_frames = 3000\naccumulations = 1\nintegration_ms = 1\n");
   auto rep = run_plan(load(text), options(dir.path() / "long"));  // 3 s of exposures in virtual time
   ASSERT_TRUE(rep) << rep.error().message;
   ASSERT_EQ(rep->outcome, RunOutcome::completed) << rep->reason;

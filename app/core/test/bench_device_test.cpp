@@ -67,10 +67,12 @@ struct Rig {
   // Keeps the lease alive while waiting, as the frame loop does.
   template <class Pred>
   bool wait(Pred p, std::chrono::milliseconds timeout = 10000ms) {
-    return wait_until([&] {
-      bench->renew_lease();
-      return p();
-    }, timeout);
+    return wait_until(
+        [&] {
+          bench->renew_lease();
+          return p();
+        },
+        timeout);
   }
   [[nodiscard]] std::size_t log_count(std::string_view text) const {
     std::size_t n = 0;
@@ -232,7 +234,8 @@ TEST(DeviceBench, ProcessingEqualsTheSpectraPipelineOnTheSameFrame) {
   EXPECT_EQ(got, expected);
   // And the strongest peak is polystyrene's ring breathing band at 1001.4 cm-1 (ASTM E1840).
   ASSERT_FALSE(snap->peaks.empty());
-  const auto best = *std::max_element(snap->peaks.begin(), snap->peaks.end(), [](auto& a, auto& b) { return a.y < b.y; });
+  const auto best =
+      *std::max_element(snap->peaks.begin(), snap->peaks.end(), [](auto& a, auto& b) { return a.y < b.y; });
   ASSERT_TRUE(snap->excitation_nm);
   const double nm = spectra::evaluate_polynomial(snap->wavelength_coeffs, best.x);
   EXPECT_NEAR(spectra::raman_shift_cm1(nm, *snap->excitation_nm), 1001.4, 6.0);
@@ -305,7 +308,8 @@ TEST(DeviceBench, CalibrationRunsInTheBackgroundWithProgressAndTraces) {
 
 TEST(DeviceBench, CalibrationCancelAndBadInput) {
   Rig r;
-  r.bench->submit(cmd::StartCalibration{"/nonexistent/t.csv", (k_assets / "scenarios/butterfly_drive0708.toml").string()});
+  r.bench->submit(
+      cmd::StartCalibration{"/nonexistent/t.csv", (k_assets / "scenarios/butterfly_drive0708.toml").string()});
   ASSERT_TRUE(r.wait([&] { return !r.status().calibration.error.empty(); }));
   EXPECT_NE(r.status().calibration.error.find("/nonexistent/t.csv"), std::string::npos) << r.status().calibration.error;
   EXPECT_FALSE(r.status().calibration.running);
@@ -317,11 +321,13 @@ TEST(DeviceBench, CalibrationCancelAndBadInput) {
     r.bench->submit(cmd::StartCalibration{(k_assets / "trajectories/drive0708_0-300s.csv").string(),
                                           (k_assets / "scenarios/butterfly_drive0708.toml").string()});
     r.bench->submit(cmd::CancelCalibration{});
-    ASSERT_TRUE(r.wait([&] {
-      const auto c = r.status().calibration;
-      return r.log_count("calibration run started") > started && !c.running &&
-             (c.stage == "cancelled" || c.progress == 1.0);
-    }, 120000ms));
+    ASSERT_TRUE(r.wait(
+        [&] {
+          const auto c = r.status().calibration;
+          return r.log_count("calibration run started") > started && !c.running &&
+                 (c.stage == "cancelled" || c.progress == 1.0);
+        },
+        120000ms));
     cancelled = r.status().calibration.stage == "cancelled";
   }
   ASSERT_TRUE(cancelled);
@@ -340,8 +346,10 @@ TEST(DeviceBench, DiscoveryListsTheSimulatorsAndWhatIsAttached) {
   EXPECT_TRUE(has("sim:laser"));
   EXPECT_TRUE(has("sim:wasatch-785?sample=polystyrene"));
   EXPECT_EQ(ramanbench::instruments::classify_uri("sim:laser"), ramanbench::instruments::DeviceKind::laser);
-  EXPECT_EQ(ramanbench::instruments::classify_uri("modbus-tcp://127.0.0.1:1502"), ramanbench::instruments::DeviceKind::laser);
-  EXPECT_EQ(ramanbench::instruments::classify_uri("usb://2457:101e"), ramanbench::instruments::DeviceKind::spectrometer);
+  EXPECT_EQ(ramanbench::instruments::classify_uri("modbus-tcp://127.0.0.1:1502"),
+            ramanbench::instruments::DeviceKind::laser);
+  EXPECT_EQ(ramanbench::instruments::classify_uri("usb://2457:101e"),
+            ramanbench::instruments::DeviceKind::spectrometer);
   EXPECT_EQ(ramanbench::instruments::classify_uri("sim:usb4000"), ramanbench::instruments::DeviceKind::spectrometer);
 }
 

@@ -51,7 +51,8 @@ bench::PowerMeterOpener sensor_opener(std::shared_ptr<SensorBox> box) {
     instruments::SimPowerMeterOptions so;
     so.coupling = k_coupling;
     so.noise_mw = k_noise_mw;
-    box->sensor = std::make_shared<instruments::SimPowerSensor>(so, std::move(light), instruments::sim_clock_over(clock));
+    box->sensor =
+        std::make_shared<instruments::SimPowerSensor>(so, std::move(light), instruments::sim_clock_over(clock));
     instruments::PwrSenOptions po;
     po.uri = std::string(uri);
     po.clock = clock;
@@ -87,10 +88,12 @@ struct Rig {
   [[nodiscard]] core::PowerMeterStatus meter() const { return status().device.power_meter; }
   template <class Pred>
   bool wait(Pred p, std::chrono::milliseconds timeout = 20000ms) {
-    return wait_until([&] {
-      bench->renew_lease();
-      return p();
-    }, timeout);
+    return wait_until(
+        [&] {
+          bench->renew_lease();
+          return p();
+        },
+        timeout);
   }
   bool connected() {
     return wait([&] {
@@ -218,8 +221,10 @@ TEST(DeviceBenchPowerMeter, AnUnopenableMeterFailsInOneLineAndNothingElse) {
   EXPECT_EQ(m.error.find('\n'), std::string::npos);
   EXPECT_EQ(r.status().device.spectrometer.connection, core::Connection::connected);
   EXPECT_EQ(ramanbench::instruments::classify_uri("hid://20ce:0011"), ramanbench::instruments::DeviceKind::power_meter);
-  EXPECT_EQ(ramanbench::instruments::classify_uri("sim:power-meter?coupling=0.5"), ramanbench::instruments::DeviceKind::power_meter);
-  EXPECT_EQ(ramanbench::instruments::classify_uri("sim:wasatch-785"), ramanbench::instruments::DeviceKind::spectrometer);
+  EXPECT_EQ(ramanbench::instruments::classify_uri("sim:power-meter?coupling=0.5"),
+            ramanbench::instruments::DeviceKind::power_meter);
+  EXPECT_EQ(ramanbench::instruments::classify_uri("sim:wasatch-785"),
+            ramanbench::instruments::DeviceKind::spectrometer);
 }
 
 }  // namespace

@@ -34,7 +34,8 @@ Chart two_peaks() {
   for (int i = 0; i < 1000; ++i) {
     const double x = 400 + i;
     s.x.push_back(x);
-    s.y.push_back(100 * std::exp(-0.5 * std::pow((x - 1001) / 3, 2)) + 40 * std::exp(-0.5 * std::pow((x - 620) / 4, 2)));
+    s.y.push_back(100 * std::exp(-0.5 * std::pow((x - 1001) / 3, 2)) +
+                  40 * std::exp(-0.5 * std::pow((x - 620) / 4, 2)));
   }
   c.series.push_back(s);
   c.marks.push_back({1001, 100, "1001", {0, 114, 178}});

@@ -13,7 +13,8 @@ using namespace std::chrono_literals;
 namespace {
 struct Rig {
   Rig() {
-    laser = std::make_unique<ModbusLaser>(make_fake_modbus_client(link), *find_profile("ramanbench-laser", ""), clock, ModbusLaserOptions{});
+    laser = std::make_unique<ModbusLaser>(make_fake_modbus_client(link), *find_profile("ramanbench-laser", ""), clock,
+                                          ModbusLaserOptions{});
     EXPECT_TRUE(laser->connect());
     EXPECT_TRUE(laser->set_power_mw(100.0));
   }
@@ -77,7 +78,8 @@ TEST(LaserSafety, SupervisionSwitchesOffOnFaultErrorOrLostLease) {
   e.link->faults.exceptions = 1;
   (void)e.safety.supervise(*e.laser, e.laser->status());  // any driver error -> off
   EXPECT_FALSE(e.link->device.emission_enable());
-  EXPECT_NE(e.safety.last_shutdown_reason().find("device exception"), std::string::npos) << e.safety.last_shutdown_reason();
+  EXPECT_NE(e.safety.last_shutdown_reason().find("device exception"), std::string::npos)
+      << e.safety.last_shutdown_reason();
 
   Rig l;
   ASSERT_TRUE(l.safety.request_emission(*l.laser));

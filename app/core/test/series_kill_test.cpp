@@ -62,7 +62,8 @@ bool wait_for_progress(int fd, int beats) {
 // (not for anything: it moves the kill to a different point of the write cycle, a block being
 // collected over ~2 ms, so some kills land inside a block write) and SIGKILLs it by pid.
 // Returns whether the child made progress and was killed by the signal.
-::testing::AssertionResult kill_recorder(const std::filesystem::path& path, int beats, std::chrono::microseconds delay) {
+::testing::AssertionResult kill_recorder(const std::filesystem::path& path, int beats,
+                                         std::chrono::microseconds delay) {
   int fds[2];
   if (pipe(fds) != 0) return ::testing::AssertionFailure() << "pipe failed";
   const pid_t pid = fork();
@@ -89,7 +90,8 @@ bool wait_for_progress(int fd, int beats) {
   for (std::size_t i = 0; i < c.frames(); ++i) {
     const auto f = known_frame(i, k_pixels);
     if (c.seq[i] != i) return ::testing::AssertionFailure() << "row " << i << " has sequence " << c.seq[i];
-    if (std::memcmp(&c.t_s[i], &f.t_s, sizeof(double)) != 0) return ::testing::AssertionFailure() << "row " << i << ": t_s";
+    if (std::memcmp(&c.t_s[i], &f.t_s, sizeof(double)) != 0)
+      return ::testing::AssertionFailure() << "row " << i << ": t_s";
     if (std::memcmp(&c.counts[i * k_pixels], f.counts.data(), k_pixels * sizeof(double)) != 0)
       return ::testing::AssertionFailure() << "row " << i << ": counts";
     if (!c.raw.empty() && std::memcmp(&c.raw[i * k_pixels], f.raw.data(), k_pixels * sizeof(std::uint16_t)) != 0)
@@ -110,7 +112,8 @@ TEST_P(SeriesKill, KilledRecorderLeavesAReadablePrefix) {
   ramanbench::test::TempDir dir;
   for (int round = 0; round < rounds(); ++round) {
     const auto path = dir / (std::to_string(round) + GetParam());
-    ASSERT_TRUE(kill_recorder(path, 1 + round % 5, std::chrono::microseconds((round * 397) % 2500))) << "round " << round;
+    ASSERT_TRUE(kill_recorder(path, 1 + round % 5, std::chrono::microseconds((round * 397) % 2500)))
+        << "round " << round;
 
     auto c = read_series(path);
     ASSERT_TRUE(c) << "round " << round << ": " << c.error().what();
@@ -125,7 +128,8 @@ TEST_P(SeriesKill, KilledThenResumedHoldsEveryFrameOnce) {
   ramanbench::test::TempDir dir;
   for (int round = 0; round < std::max(4, rounds() / 2); ++round) {
     const auto path = dir / ("resumed" + std::to_string(round) + GetParam());
-    ASSERT_TRUE(kill_recorder(path, 1 + round % 3, std::chrono::microseconds((round * 613) % 2500))) << "round " << round;
+    ASSERT_TRUE(kill_recorder(path, 1 + round % 3, std::chrono::microseconds((round * 613) % 2500)))
+        << "round " << round;
 
     auto format = series_format_from_path(path);
     auto w = open_series_writer(*format, path, known_metadata(k_pixels), {.block_frames = k_block, .resume = true});

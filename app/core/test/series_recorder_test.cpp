@@ -37,7 +37,8 @@ class GatedWriter final : public SeriesWriter {
       cv_.notify_all();
       cv_.wait(lock, [&] { return open_; });
     }
-    if (fail_at_ && index == *fail_at_) return fail(Errc::io_error, inner_->path().string() + ": write failed: No space left on device");
+    if (fail_at_ && index == *fail_at_)
+      return fail(Errc::io_error, inner_->path().string() + ": write failed: No space left on device");
     auto r = inner_->append(f);
     std::lock_guard lock(m_);
     ++done_;
@@ -51,7 +52,9 @@ class GatedWriter final : public SeriesWriter {
   [[nodiscard]] std::uint64_t bytes_written() const override { return inner_->bytes_written(); }
   [[nodiscard]] std::uint64_t pending_frames() const override { return inner_->pending_frames(); }
   [[nodiscard]] std::uint64_t next_sequence() const override { return inner_->next_sequence(); }
-  [[nodiscard]] const std::optional<SeriesContinuation>& continuation() const override { return inner_->continuation(); }
+  [[nodiscard]] const std::optional<SeriesContinuation>& continuation() const override {
+    return inner_->continuation();
+  }
 
   bool wait_entered(int n) {
     std::unique_lock lock(m_);
@@ -90,10 +93,12 @@ void expect_file_holds(const std::filesystem::path& path, const std::vector<std:
   ASSERT_EQ(c->seq, seqs);
   for (std::size_t i = 0; i < seqs.size(); ++i) {
     const auto f = known_frame(seqs[i], k_pixels);
-    ASSERT_EQ(std::memcmp(&c->counts[i * k_pixels], f.counts.data(), k_pixels * sizeof(double)), 0) << "seq " << seqs[i];
+    ASSERT_EQ(std::memcmp(&c->counts[i * k_pixels], f.counts.data(), k_pixels * sizeof(double)), 0)
+        << "seq " << seqs[i];
     ASSERT_EQ(std::memcmp(&c->t_s[i], &f.t_s, sizeof(double)), 0) << "seq " << seqs[i];
     if (!c->raw.empty()) {
-      ASSERT_EQ(std::memcmp(&c->raw[i * k_pixels], f.raw.data(), k_pixels * sizeof(std::uint16_t)), 0) << "seq " << seqs[i];
+      ASSERT_EQ(std::memcmp(&c->raw[i * k_pixels], f.raw.data(), k_pixels * sizeof(std::uint16_t)), 0)
+          << "seq " << seqs[i];
     }
   }
 }
@@ -130,7 +135,8 @@ TEST_P(SeriesRecorderFormats, SlowWriterOverflowsTheRingAndTheStatsNameEveryDrop
   // Once the writer catches up the ring takes frames again.
   gate->release();
   ASSERT_TRUE(gate->wait_done(8));
-  for (std::uint64_t s = 41; s <= 45; ++s) ASSERT_EQ(rec.push(known_frame(s, k_pixels).view()).value(), PushOutcome::queued);
+  for (std::uint64_t s = 41; s <= 45; ++s)
+    ASSERT_EQ(rec.push(known_frame(s, k_pixels).view()).value(), PushOutcome::queued);
   auto done = rec.finish();
   ASSERT_TRUE(done) << done.error().what();
   EXPECT_EQ(done->frames_acquired, 46u);

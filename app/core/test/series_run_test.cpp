@@ -36,7 +36,9 @@ class UnpluggedAfter final : public instruments::Spectrometer {
   [[nodiscard]] const instruments::SpectrometerIdentity& identity() const override { return inner_->identity(); }
   [[nodiscard]] std::size_t pixel_count() const override { return inner_->pixel_count(); }
   [[nodiscard]] const std::vector<double>& wavelength_coeffs() const override { return inner_->wavelength_coeffs(); }
-  [[nodiscard]] instruments::IntegrationLimits integration_limits() const override { return inner_->integration_limits(); }
+  [[nodiscard]] instruments::IntegrationLimits integration_limits() const override {
+    return inner_->integration_limits();
+  }
   [[nodiscard]] instruments::Microseconds integration() const override { return inner_->integration(); }
   Result<void> set_integration(instruments::Microseconds t) override { return inner_->set_integration(t); }
   Result<void> set_averaging(int scans) override { return inner_->set_averaging(scans); }

@@ -291,7 +291,9 @@ TEST_P(SeriesWriterFormats, ResumeRefusesAnotherSeriesAndLeavesTheFileAlone) {
   others.emplace_back(known_metadata(k_pixels + 1), "the file has 64 pixels, the device 65");
   auto shifted = meta;
   shifted.x[7] = std::nextafter(shifted.x[7], 1e9);
-  others.emplace_back(shifted, "the x axis differs from the device's at pixel 7 (342.09864197523086 in the file, 342.0986419752309 now)");
+  others.emplace_back(
+      shifted,
+      "the x axis differs from the device's at pixel 7 (342.09864197523086 in the file, 342.0986419752309 now)");
   auto slower = meta;
   slower.integration_ms = 2.5;
   others.emplace_back(slower, "the file's integration is 1.25 ms, this run's 2.5 ms");
@@ -381,11 +383,12 @@ TEST(CsvSeriesWriter, HeaderIsPlainKeyValueLinesAndAColumnRow) {
   ASSERT_TRUE((*w)->close());
   auto text = read_file(path);
   ASSERT_TRUE(text);
-  EXPECT_EQ(*text,
-            "# RamanBench series\n# format: ramanbench-series-1\n# instrument: simulated Ocean Optics USB2000+\n"
-            "# serial: SIM-0042\n# integration_ms: 1.25\n# excitation_nm: 785\n# power_mw: 99.5\n"
-            "# start_time_utc: 2026-12-14T22:31:05.123Z\n# software_version: RamanBench test\n# pixels: 3\n"
-            "# x_unit: nm\nseq,t_s,339.5,339.8712345678901,340.24246913578025\n");  // Python repr() gives the same digits
+  EXPECT_EQ(
+      *text,
+      "# RamanBench series\n# format: ramanbench-series-1\n# instrument: simulated Ocean Optics USB2000+\n"
+      "# serial: SIM-0042\n# integration_ms: 1.25\n# excitation_nm: 785\n# power_mw: 99.5\n"
+      "# start_time_utc: 2026-12-14T22:31:05.123Z\n# software_version: RamanBench test\n# pixels: 3\n"
+      "# x_unit: nm\nseq,t_s,339.5,339.8712345678901,340.24246913578025\n");  // Python repr() gives the same digits
 }
 
 TEST(CsvSeriesReader, NamesTheLineOfABadRow) {

@@ -128,13 +128,13 @@ TEST(SweepReport, ClaimNotSupportedWhenLongExcitationIsWeaker) {
 // contradicted when 20 % lies outside.
 TEST(SweepReport, VerdictsFollowTheIntervals) {
   EXPECT_EQ(claim_verdict(20, 1), Verdict::supported);
-  EXPECT_EQ(claim_verdict(20, 5.1), Verdict::supported);      // [10.0, 30.0]
-  EXPECT_EQ(claim_verdict(20, 5.2), Verdict::inconclusive);   // [9.8, 30.2]: holds 20, not inside
-  EXPECT_EQ(claim_verdict(26, 3.5), Verdict::inconclusive);   // [19.1, 32.9]
-  EXPECT_EQ(claim_verdict(28, 2), Verdict::contradicted);     // [24.1, 31.9]: excludes 20
-  EXPECT_EQ(claim_verdict(35, 2), Verdict::contradicted);     // more than claimed: not "~20 %"
-  EXPECT_EQ(claim_verdict(5, 3), Verdict::contradicted);      // [-0.9, 10.9]
-  EXPECT_EQ(claim_verdict(5, 8), Verdict::inconclusive);      // [-10.7, 20.7]
+  EXPECT_EQ(claim_verdict(20, 5.1), Verdict::supported);     // [10.0, 30.0]
+  EXPECT_EQ(claim_verdict(20, 5.2), Verdict::inconclusive);  // [9.8, 30.2]: holds 20, not inside
+  EXPECT_EQ(claim_verdict(26, 3.5), Verdict::inconclusive);  // [19.1, 32.9]
+  EXPECT_EQ(claim_verdict(28, 2), Verdict::contradicted);    // [24.1, 31.9]: excludes 20
+  EXPECT_EQ(claim_verdict(35, 2), Verdict::contradicted);    // more than claimed: not "~20 %"
+  EXPECT_EQ(claim_verdict(5, 3), Verdict::contradicted);     // [-0.9, 10.9]
+  EXPECT_EQ(claim_verdict(5, 8), Verdict::inconclusive);     // [-10.7, 20.7]
   EXPECT_EQ(claim_verdict(20, std::nan("")), Verdict::inconclusive);
   EXPECT_EQ(to_string(Verdict::contradicted), "contradicted");
 }

@@ -20,7 +20,8 @@ void top_bar(const core::UiInputs& in, Commands& out) {
   ImGui::PushStyleColor(ImGuiCol_ButtonHovered, ImVec4{0.75f, 0.10f, 0.10f, 1.0f});
   ImGui::PushStyleColor(ImGuiCol_ButtonActive, ImVec4{0.95f, 0.15f, 0.15f, 1.0f});
   const std::string label = fmt::format("  STOP ({})  ", k_stop_shortcut);
-  if (button(label.c_str(), "stop", true, nullptr, {0, ImGui::GetFrameHeight() * 1.4f})) out.emplace_back(core::cmd::Stop{});
+  if (button(label.c_str(), "stop", true, nullptr, {0, ImGui::GetFrameHeight() * 1.4f}))
+    out.emplace_back(core::cmd::Stop{});
   ImGui::PopStyleColor(3);
   const LaserView v = laser_view(in.device);
   ImGui::SameLine(0, 24);
@@ -101,8 +102,10 @@ void plot_area(UiState& s, const core::UiInputs& in, float reserve_below) {
   static constexpr const char* x_labels[] = {"Pixel", "Wavelength (nm)", "Raman shift (cm⁻¹)"};
   const int u = static_cast<int>(d.unit);
   const PlotAxes axes{x_labels[u], "Intensity (counts)", k_unit_names[u], u == 1 ? 2 : u == 0 ? 0 : 1};
-  const std::span<const PlotPeak> peaks = s.show_peaks ? std::span<const PlotPeak>(d.peaks) : std::span<const PlotPeak>{};
-  const std::span<const PlotBand> bands = s.show_bands ? std::span<const PlotBand>(d.bands) : std::span<const PlotBand>{};
+  const std::span<const PlotPeak> peaks =
+      s.show_peaks ? std::span<const PlotPeak>(d.peaks) : std::span<const PlotPeak>{};
+  const std::span<const PlotBand> bands =
+      s.show_bands ? std::span<const PlotBand>(d.bands) : std::span<const PlotBand>{};
   spectrum_plot("##spectrum", s.plot, series, peaks, bands, axes, ImGui::GetContentRegionAvail().x,
                 ImGui::GetContentRegionAvail().y - reserve_below);
   if (in.spectrum.sequence == 0) {
@@ -114,8 +117,8 @@ void plot_area(UiState& s, const core::UiInputs& in, float reserve_below) {
 void status_bar(const UiState& s, const core::UiInputs& in) {
   const auto& sp = in.device.spectrometer;
   ImGui::Separator();
-  ImGui::Text("display %.1f fps | spectra %.1f/s | #%llu | %.1f ms x %d%s | %s", in.display_rate_hz, sp.achieved_rate_hz,
-              static_cast<unsigned long long>(in.spectrum.sequence), in.spectrum.integration_ms,
+  ImGui::Text("display %.1f fps | spectra %.1f/s | #%llu | %.1f ms x %d%s | %s", in.display_rate_hz,
+              sp.achieved_rate_hz, static_cast<unsigned long long>(in.spectrum.sequence), in.spectrum.integration_ms,
               in.spectrum.accumulations, in.spectrum.dark_subtracted ? " dark-subtracted" : "",
               std::string(in.spectrum.timestamp_utc).c_str());
   ImGui::SameLine();

@@ -22,7 +22,8 @@ void processing_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   changed |= ImGui::Checkbox("Peaks", &p.peaks);
   ImGui::SetNextItemWidth(180);
   float thr = static_cast<float>(p.peak_threshold_sigma);
-  if (ImGui::SliderFloat("Threshold (sigma)", &thr, 2.0f, 50.0f, "%.1f")) p.peak_threshold_sigma = static_cast<double>(thr);
+  if (ImGui::SliderFloat("Threshold (sigma)", &thr, 2.0f, 50.0f, "%.1f"))
+    p.peak_threshold_sigma = static_cast<double>(thr);
   track("proc/threshold");
   changed |= ImGui::IsItemDeactivatedAfterEdit();
   if (changed) out.emplace_back(core::cmd::SetProcessing{p});
@@ -47,7 +48,8 @@ void calibration_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   ImGui::SetNextItemWidth(-90);
   input_text("Scenario", s.scenario_path, "cal/scenario");
   if (!c.running) {
-    if (button("Start run", "cal/start")) out.emplace_back(core::cmd::StartCalibration{s.trajectory_path, s.scenario_path});
+    if (button("Start run", "cal/start"))
+      out.emplace_back(core::cmd::StartCalibration{s.trajectory_path, s.scenario_path});
   } else if (button("Cancel run", "cal/start")) {
     out.emplace_back(core::cmd::CancelCalibration{});
   }
@@ -93,7 +95,8 @@ void batch_panel(UiState& s, const core::UiInputs& in, Commands& out) {
   ImGui::ProgressBar(frac, {-1, 0}, label.c_str());
   track("batch/progress");
   if (!b.error.empty()) ImGui::TextColored(k_red, "%s", b.error.c_str());
-  if (!b.results_dir.empty() && button("Open results", "batch/open")) out.emplace_back(core::cmd::OpenResults{b.results_dir});
+  if (!b.results_dir.empty() && button("Open results", "batch/open"))
+    out.emplace_back(core::cmd::OpenResults{b.results_dir});
 }
 
 }  // namespace ramanbench::gui::detail

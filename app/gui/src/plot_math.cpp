@@ -46,7 +46,8 @@ AxisRange pad_range(AxisRange r, double pad) {
 std::optional<AxisRange> y_fit(std::span<const double> x, std::span<const double> y, AxisRange xr) {
   std::optional<AxisRange> r;
   const std::size_t n = std::min(x.size(), y.size());
-  const auto first = static_cast<std::size_t>(std::lower_bound(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n), xr.lo) - x.begin());
+  const auto first = static_cast<std::size_t>(
+      std::lower_bound(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n), xr.lo) - x.begin());
   for (std::size_t i = first; i < n && x[i] <= xr.hi; ++i) {
     if (!std::isfinite(y[i])) continue;
     if (!r) r = AxisRange{y[i], y[i]};
@@ -62,9 +63,11 @@ std::vector<DataPoint> decimate_minmax(std::span<const double> x, std::span<cons
   const std::size_t n = std::min(x.size(), y.size());
   if (n == 0 || columns <= 0 || xr.span() <= 0) return out;
   const auto begin = x.begin();
-  std::size_t i0 = static_cast<std::size_t>(std::lower_bound(begin, begin + static_cast<std::ptrdiff_t>(n), xr.lo) - begin);
-  std::size_t i1 = static_cast<std::size_t>(std::upper_bound(begin, begin + static_cast<std::ptrdiff_t>(n), xr.hi) - begin);
-  if (i0 > 0) --i0;       // one point beyond each edge keeps the line running to the border
+  std::size_t i0 =
+      static_cast<std::size_t>(std::lower_bound(begin, begin + static_cast<std::ptrdiff_t>(n), xr.lo) - begin);
+  std::size_t i1 =
+      static_cast<std::size_t>(std::upper_bound(begin, begin + static_cast<std::ptrdiff_t>(n), xr.hi) - begin);
+  if (i0 > 0) --i0;  // one point beyond each edge keeps the line running to the border
   if (i1 < n) ++i1;
   const std::size_t visible = i1 - i0;
   if (visible <= 2 * static_cast<std::size_t>(columns)) {
@@ -83,8 +86,7 @@ std::vector<DataPoint> decimate_minmax(std::span<const double> x, std::span<cons
     if (b != a) out.push_back({x[b], y[b]});
   };
   for (std::size_t i = i0; i < i1; ++i) {
-    const long c = std::clamp(static_cast<long>(std::floor((x[i] - xr.lo) * per_col)), -1L,
-                              static_cast<long>(columns));
+    const long c = std::clamp(static_cast<long>(std::floor((x[i] - xr.lo) * per_col)), -1L, static_cast<long>(columns));
     if (c != col) {
       flush();
       col = c;
@@ -98,16 +100,15 @@ std::vector<DataPoint> decimate_minmax(std::span<const double> x, std::span<cons
   return out;
 }
 
-bool overlaps(const LabelBox& a, const LabelBox& b) {
-  return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
-}
+bool overlaps(const LabelBox& a, const LabelBox& b) { return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1; }
 
 std::vector<std::optional<LabelBox>> place_labels(std::span<const LabelRequest> req, float min_x, float max_x,
                                                   float min_y, int max_levels) {
   std::vector<std::optional<LabelBox>> out(req.size());
   std::vector<std::size_t> order(req.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return req[a].priority > req[b].priority; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return req[a].priority > req[b].priority; });
   std::vector<LabelBox> placed;
   constexpr float gap = 3;
   for (auto i : order) {

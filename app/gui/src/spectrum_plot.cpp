@@ -63,7 +63,8 @@ void handle_input(PlotView& v, ImVec2 a0, ImVec2 a1) {
     if (!active || !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       v.panning = false;
     } else if (m.x != v.pan_start_px) {
-      const double dx = static_cast<double>(m.x - v.pan_start_px) / static_cast<double>(a1.x - a0.x) * v.pan_origin.span();
+      const double dx =
+          static_cast<double>(m.x - v.pan_start_px) / static_cast<double>(a1.x - a0.x) * v.pan_origin.span();
       v.x = {v.pan_origin.lo - dx, v.pan_origin.hi - dx};
       v.x_zoomed = true;
     }
@@ -159,8 +160,10 @@ void spectrum_plot(const char* id, PlotView& v, std::span<const PlotSeries> seri
     const auto data = decimate_minmax(s.x, s.y, v.x, columns);
     pts.clear();
     pts.reserve(data.size());
-    for (const auto& d : data) pts.push_back({f(data_to_px(d.x, v.x, a0.x, a1.x)), f(data_to_px(d.y, v.y, a1.y, a0.y))});
-    if (pts.size() >= 2) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), s.color, ImDrawFlags_None, s.thickness);
+    for (const auto& d : data)
+      pts.push_back({f(data_to_px(d.x, v.x, a0.x, a1.x)), f(data_to_px(d.y, v.y, a1.y, a0.y))});
+    if (pts.size() >= 2)
+      dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), s.color, ImDrawFlags_None, s.thickness);
   }
   // Peak markers with labels placed so they never overlap; unplaceable labels are dropped.
   std::vector<LabelRequest> req;
@@ -187,8 +190,7 @@ void spectrum_plot(const char* id, PlotView& v, std::span<const PlotSeries> seri
         if (seen++ == k) dl->AddText({band_boxes[k]->x0, band_boxes[k]->y0}, k_band, b.label.c_str());
       }
     }
-  if (v.boxing)
-    dl->AddRect({v.box_x0, v.box_y0}, {v.box_x1, v.box_y1}, IM_COL32(255, 255, 255, 200), 0, 0, 1.0f);
+  if (v.boxing) dl->AddRect({v.box_x0, v.box_y0}, {v.box_x1, v.box_y1}, IM_COL32(255, 255, 255, 200), 0, 0, 1.0f);
   dl->PopClipRect();
 
   // Legend, top right inside the area.
@@ -197,7 +199,8 @@ void spectrum_plot(const char* id, PlotView& v, std::span<const PlotSeries> seri
   for (const auto& s : series) lw = std::max(lw, ImGui::CalcTextSize(std::string(s.label).c_str()).x);
   if (!series.empty()) {
     const float lx = a1.x - lw - 40;
-    dl->AddRectFilled({lx - 6, ly - 4}, {a1.x - 6, ly + f(static_cast<double>(series.size())) * (ImGui::GetFontSize() + 4) + 2},
+    dl->AddRectFilled({lx - 6, ly - 4},
+                      {a1.x - 6, ly + f(static_cast<double>(series.size())) * (ImGui::GetFontSize() + 4) + 2},
                       IM_COL32(30, 32, 38, 220));
     for (const auto& s : series) {
       const float cy = ly + ImGui::GetFontSize() / 2;
@@ -214,7 +217,8 @@ void spectrum_plot(const char* id, PlotView& v, std::span<const PlotSeries> seri
       dl->AddLine({a0.x, m.y}, {a1.x, m.y}, IM_COL32(255, 255, 255, 110));
       const auto text = fmt::format("x = {:.{}f} {}   y = {:.1f}", px_to_data(m.x, v.x, a0.x, a1.x), axes.x_decimals,
                                     axes.x_unit, px_to_data(m.y, v.y, a1.y, a0.y));
-      dl->AddText({a0.x + 6, a0.y + ImGui::GetFontSize() + 8}, IM_COL32(255, 255, 255, 255), text.c_str());  // clear of band labels
+      dl->AddText({a0.x + 6, a0.y + ImGui::GetFontSize() + 8}, IM_COL32(255, 255, 255, 255),
+                  text.c_str());  // clear of band labels
     }
   }
 }
@@ -242,15 +246,16 @@ void convergence_plot(const char* id, std::span<const double> t, std::span<const
   const std::size_t stride = std::max<std::size_t>(1, n / static_cast<std::size_t>(std::max(width, 1.0f)));
   for (std::size_t i = stride; i < n; i += stride) {  // ±σ band as quads
     const std::size_t j = i - stride;
-    dl->AddQuadFilled({X(t[j]), Y(est[j] + sigma[j])}, {X(t[i]), Y(est[i] + sigma[i])},
-                      {X(t[i]), Y(est[i] - sigma[i])}, {X(t[j]), Y(est[j] - sigma[j])}, IM_COL32(86, 180, 233, 70));
+    dl->AddQuadFilled({X(t[j]), Y(est[j] + sigma[j])}, {X(t[i]), Y(est[i] + sigma[i])}, {X(t[i]), Y(est[i] - sigma[i])},
+                      {X(t[j]), Y(est[j] - sigma[j])}, IM_COL32(86, 180, 233, 70));
   }
   std::vector<ImVec2> pts;
   for (std::size_t i = 0; i < n; i += stride) pts.push_back({X(t[i]), Y(est[i])});
   dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), IM_COL32(86, 180, 233, 255), ImDrawFlags_None, 1.5f);
   if (truth != nullptr) {
     const float ty = Y(*truth);
-    for (float x = p0.x + 2; x < p1.x - 2; x += 8) dl->AddLine({x, ty}, {std::min(x + 4, p1.x - 2), ty}, IM_COL32(230, 159, 0, 255));
+    for (float x = p0.x + 2; x < p1.x - 2; x += 8)
+      dl->AddLine({x, ty}, {std::min(x + 4, p1.x - 2), ty}, IM_COL32(230, 159, 0, 255));
   }
 }
 

@@ -38,11 +38,21 @@ LaserView laser_view(const core::DeviceStatus& d) {
   LaserView v;
   const bool connected = l.connection == core::Connection::connected;
   switch (l.interlock) {
-    case InterlockState::closed: v.interlock_text = "CLOSED"; v.interlock_colour = k_green; break;
-    case InterlockState::open: v.interlock_text = "OPEN"; v.interlock_colour = k_amber; break;
-    case InterlockState::not_readable: v.interlock_text = "NOT READABLE"; v.interlock_colour = k_amber; break;
+    case InterlockState::closed:
+      v.interlock_text = "CLOSED";
+      v.interlock_colour = k_green;
+      break;
+    case InterlockState::open:
+      v.interlock_text = "OPEN";
+      v.interlock_colour = k_amber;
+      break;
+    case InterlockState::not_readable:
+      v.interlock_text = "NOT READABLE";
+      v.interlock_colour = k_amber;
+      break;
   }
-  const bool laser_armed = l.state == LaserState::armed || l.state == LaserState::warmup || l.state == LaserState::emitting;
+  const bool laser_armed =
+      l.state == LaserState::armed || l.state == LaserState::warmup || l.state == LaserState::emitting;
   if (l.operator_armed && laser_armed) {
     v.armed_text = "ARMED";
     v.armed_colour = k_amber;
@@ -55,28 +65,50 @@ LaserView laser_view(const core::DeviceStatus& d) {
   }
   switch (l.state) {
     case LaserState::off:
-    case LaserState::armed: v.emission_text = l.enable_pending ? "ENABLE PENDING" : "OFF"; v.emission_colour = k_grey; break;
-    case LaserState::warmup: v.emission_text = "WARMING UP"; v.emission_colour = k_red; break;
+    case LaserState::armed:
+      v.emission_text = l.enable_pending ? "ENABLE PENDING" : "OFF";
+      v.emission_colour = k_grey;
+      break;
+    case LaserState::warmup:
+      v.emission_text = "WARMING UP";
+      v.emission_colour = k_red;
+      break;
     case LaserState::emitting:
       v.emission_text = fmt::format("EMITTING at {:.0f} mW", l.actual_power_mw);
       v.emission_colour = k_red;
       break;
-    case LaserState::fault: v.emission_text = "FAULT " + l.fault_text; v.emission_colour = k_red; break;
-    case LaserState::unknown: v.emission_text = "UNKNOWN (state not read)"; v.emission_colour = k_amber; break;
+    case LaserState::fault:
+      v.emission_text = "FAULT " + l.fault_text;
+      v.emission_colour = k_red;
+      break;
+    case LaserState::unknown:
+      v.emission_text = "UNKNOWN (state not read)";
+      v.emission_colour = k_amber;
+      break;
   }
   v.emitting_or_pending = l.state == LaserState::warmup || l.state == LaserState::emitting || l.enable_pending;
-  if (!connected) v.arm_reason = "not connected";
-  else if (l.interlock == InterlockState::open) v.arm_reason = "Interlock open";
-  else if (l.interlock == InterlockState::not_readable) v.arm_reason = "Interlock not readable";
-  else if (l.state == LaserState::unknown) v.arm_reason = "Laser state not read";
+  if (!connected)
+    v.arm_reason = "not connected";
+  else if (l.interlock == InterlockState::open)
+    v.arm_reason = "Interlock open";
+  else if (l.interlock == InterlockState::not_readable)
+    v.arm_reason = "Interlock not readable";
+  else if (l.state == LaserState::unknown)
+    v.arm_reason = "Laser state not read";
   // A fault does not block Arm: arming clears the latched faults whose cause is gone.
   v.can_arm = v.arm_reason.empty();
-  if (!connected) v.emit_reason = "not connected";
-  else if (l.interlock == InterlockState::open) v.emit_reason = "Interlock open";
-  else if (l.interlock == InterlockState::not_readable) v.emit_reason = "Interlock not readable";
-  else if (l.state == LaserState::fault) v.emit_reason = "Laser fault";
-  else if (l.state == LaserState::unknown) v.emit_reason = "Laser state not read";
-  else if (!l.operator_armed || l.state == LaserState::off) v.emit_reason = "Not armed: arm first";
+  if (!connected)
+    v.emit_reason = "not connected";
+  else if (l.interlock == InterlockState::open)
+    v.emit_reason = "Interlock open";
+  else if (l.interlock == InterlockState::not_readable)
+    v.emit_reason = "Interlock not readable";
+  else if (l.state == LaserState::fault)
+    v.emit_reason = "Laser fault";
+  else if (l.state == LaserState::unknown)
+    v.emit_reason = "Laser state not read";
+  else if (!l.operator_armed || l.state == LaserState::off)
+    v.emit_reason = "Not armed: arm first";
   v.can_emit = v.emit_reason.empty();
   return v;
 }

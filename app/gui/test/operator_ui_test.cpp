@@ -220,8 +220,8 @@ TEST(OperatorUi, LaserPanelShowsThePowerAtTheSampleBesideTheSetPoint) {
   const auto power = h.driver.item_rect("laser/power");
   const bool beside = r.x0 > power.x1 && r.y0 < power.y1 && r.y1 > power.y0;
   const bool under = r.y0 >= power.y1 && r.y0 < power.y1 + (power.y1 - power.y0) && r.x0 <= power.x0 + 1;
-  EXPECT_TRUE(beside || under) << r.x0 << "," << r.y0 << " slider " << power.x0 << "," << power.y0 << "-"
-                               << power.x1 << "," << power.y1;
+  EXPECT_TRUE(beside || under) << r.x0 << "," << r.y0 << " slider " << power.x0 << "," << power.y0 << "-" << power.x1
+                               << "," << power.y1;
   m.error = "power meter sim:power-meter: power reply byte 3 is 0x78 ('x'), not part of a dBm value";
   h.driver.frames(2);
   EXPECT_EQ(h.driver.item_rect("laser/at_sample").text, "at sample: meter error (Mini-Circuits PWR-SEN-6GHS+)");

@@ -32,7 +32,8 @@ TEST(PlotMath, ZoomAboutKeepsTheAnchorInPlace) {
 
 TEST(PlotMath, DataScreenMappingRoundTrips) {
   const AxisRange r{-5, 15};
-  for (double v : {-5.0, 0.0, 7.5, 15.0}) EXPECT_NEAR(gui::px_to_data(gui::data_to_px(v, r, 64.0, 1200.0), r, 64.0, 1200.0), v, 1e-9);
+  for (double v : {-5.0, 0.0, 7.5, 15.0})
+    EXPECT_NEAR(gui::px_to_data(gui::data_to_px(v, r, 64.0, 1200.0), r, 64.0, 1200.0), v, 1e-9);
   EXPECT_DOUBLE_EQ(gui::data_to_px(15, r, 700.0, 10.0), 10);  // y axes map hi to the top
 }
 

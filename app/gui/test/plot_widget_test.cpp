@@ -13,7 +13,8 @@ TEST(PlotWidget, WheelZoomKeepsTheDataXUnderTheCursor) {
   h.state.display_unit = ramanbench::spectra::XUnit::pixel;
   h.driver.frames(2);
   const auto full = h.state.plot.x;
-  const ImVec2 at{h.state.plot.area_x0 + (h.state.plot.area_x1 - h.state.plot.area_x0) * 0.3f, h.driver.item_center("plot").y};
+  const ImVec2 at{h.state.plot.area_x0 + (h.state.plot.area_x1 - h.state.plot.area_x0) * 0.3f,
+                  h.driver.item_center("plot").y};
   const double before = h.data_x_at(at.x);
   h.driver.wheel(at, 1);
   EXPECT_NEAR(h.state.plot.x.span(), full.span() * 0.8, 1e-6);
@@ -103,7 +104,8 @@ TEST(PlotWidget, DecimatedDrawingKeepsAOnePixelSpikeOnScreen) {
   for (int l = 0; l < dd->CmdListsCount; ++l) {
     const ImDrawList* dl = dd->CmdLists[l];
     for (const auto& vtx : dl->VtxBuffer)
-      if (vtx.col == IM_COL32(86, 180, 233, 255) && vtx.pos.x > h.state.plot.area_x0 + 2) min_y = std::min(min_y, vtx.pos.y);
+      if (vtx.col == IM_COL32(86, 180, 233, 255) && vtx.pos.x > h.state.plot.area_x0 + 2)
+        min_y = std::min(min_y, vtx.pos.y);
   }
   EXPECT_LT(min_y, h.state.plot.area_y0 + 0.1f * (h.state.plot.area_y1 - h.state.plot.area_y0))
       << "the raw series reaches the top of the plot at the spike";

@@ -131,13 +131,14 @@ int run_gui(const GuiOptions& o) {
   }
   const double total_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (o.frames > 0)
-    fmt::print("ramanbench gui: {} frames in {:.2f} s ({:.1f} frames/s), frame work mean {:.2f} ms max {:.2f} ms, "
-               "(UI {:.2f} ms wall / {:.2f} ms CPU, GL render+swap {:.2f} ms of which swap {:.2f} ms; {}), "
-               "{} spectra published by the bench, {} distinct shown{}\n",
-               frame, total_s, frame / total_s, work_ms_sum / std::max(frame, 1), work_ms_max,
-               ui_ms_sum / std::max(frame, 1), ui_cpu_ms_sum / std::max(frame, 1), gl_ms_sum / std::max(frame, 1), swap_ms_sum / std::max(frame, 1), w.renderer(),
-               bench.spectra_published(), distinct_shown,
-               o.screenshot.empty() ? "" : ", screenshot " + o.screenshot.string());
+    fmt::print(
+        "ramanbench gui: {} frames in {:.2f} s ({:.1f} frames/s), frame work mean {:.2f} ms max {:.2f} ms, "
+        "(UI {:.2f} ms wall / {:.2f} ms CPU, GL render+swap {:.2f} ms of which swap {:.2f} ms; {}), "
+        "{} spectra published by the bench, {} distinct shown{}\n",
+        frame, total_s, frame / total_s, work_ms_sum / std::max(frame, 1), work_ms_max, ui_ms_sum / std::max(frame, 1),
+        ui_cpu_ms_sum / std::max(frame, 1), gl_ms_sum / std::max(frame, 1), swap_ms_sum / std::max(frame, 1),
+        w.renderer(), bench.spectra_published(), distinct_shown,
+        o.screenshot.empty() ? "" : ", screenshot " + o.screenshot.string());
   if (auto r = save_settings(settings_path, state); !r)
     fmt::print(stderr, "ramanbench gui: warning: settings not saved: {}\n", r.error().message);
   return 0;

@@ -69,18 +69,21 @@ Result<std::unique_ptr<Window>> Window::create(const WindowOptions& o) {
   w->impl_ = std::make_unique<Impl>();
   auto& im = *w->impl_;
   glfwSetErrorCallback(glfw_error);
-  if (glfwInit() == GLFW_FALSE) return fail(Errc::unsupported, with_glfw_error("cannot initialise GLFW (no display? set DISPLAY or use xvfb-run)"));
+  if (glfwInit() == GLFW_FALSE)
+    return fail(Errc::unsupported, with_glfw_error("cannot initialise GLFW (no display? set DISPLAY or use xvfb-run)"));
   im.glfw_up = true;
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   im.window = glfwCreateWindow(o.width, o.height, o.title.c_str(), nullptr, nullptr);
-  if (im.window == nullptr) return fail(Errc::unsupported, with_glfw_error("cannot create a window with an OpenGL 3.3 core context"));
+  if (im.window == nullptr)
+    return fail(Errc::unsupported, with_glfw_error("cannot create a window with an OpenGL 3.3 core context"));
   glfwMakeContextCurrent(im.window);
   glfwSwapInterval(o.vsync ? 1 : 0);
   const auto* gl_renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const auto* gl_version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-  w->renderer_ = std::string(gl_renderer != nullptr ? gl_renderer : "?") + ", " + (gl_version != nullptr ? gl_version : "?");
+  w->renderer_ =
+      std::string(gl_renderer != nullptr ? gl_renderer : "?") + ", " + (gl_version != nullptr ? gl_version : "?");
   float sx = 1, sy = 1;
   glfwGetWindowContentScale(im.window, &sx, &sy);
   w->scale_ = sx > 0 ? sx : 1.0f;

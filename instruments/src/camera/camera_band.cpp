@@ -17,8 +17,7 @@ std::vector<float> response_lut(int max_value, std::optional<double> gamma) {
   std::vector<float> lut(static_cast<std::size_t>(max_value) + 1);
   for (int v = 0; v <= max_value; ++v) {
     const double x = static_cast<double>(v);
-    lut[static_cast<std::size_t>(v)] =
-        static_cast<float>(gamma ? max_value * std::pow(x / max_value, *gamma) : x);
+    lut[static_cast<std::size_t>(v)] = static_cast<float>(gamma ? max_value * std::pow(x / max_value, *gamma) : x);
   }
   return lut;
 }

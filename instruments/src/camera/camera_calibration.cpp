@@ -31,7 +31,8 @@ Result<CameraCalibration> parse_camera_calibration(std::string_view text, const 
   auto doc = ConfigDocument::parse(text, source_name);
   if (!doc) return tl::unexpected(doc.error());
   const auto root = (*doc)->root();
-  if (auto r = root.allow_only({"device", "band", "wavelength", "response", "dark"}); !r) return tl::unexpected(r.error());
+  if (auto r = root.allow_only({"device", "band", "wavelength", "response", "dark"}); !r)
+    return tl::unexpected(r.error());
   CameraCalibration c;
   c.source = source_name;
 
@@ -39,8 +40,8 @@ Result<CameraCalibration> parse_camera_calibration(std::string_view text, const 
   if (!dev) return tl::unexpected(dev.error());
   if (*dev) {
     const auto& t = **dev;
-    if (auto r = t.allow_only({"name", "device", "width", "height", "pixel_format", "fps", "exposure_us", "gain",
-                               "flip_horizontal"});
+    if (auto r = t.allow_only(
+            {"name", "device", "width", "height", "pixel_format", "fps", "exposure_us", "gain", "flip_horizontal"});
         !r)
       return tl::unexpected(r.error());
     auto name = t.string_or("name", c.name);
@@ -57,7 +58,8 @@ Result<CameraCalibration> parse_camera_calibration(std::string_view text, const 
     }
     auto pf = t.string_or("pixel_format", c.pixel_format);
     if (!pf) return tl::unexpected(pf.error());
-    if (!pf->empty() && pf->size() != 4) return tl::unexpected(t.error_at("pixel_format", "must be a FOURCC such as \"YUYV\" or \"MJPG\""));
+    if (!pf->empty() && pf->size() != 4)
+      return tl::unexpected(t.error_at("pixel_format", "must be a FOURCC such as \"YUYV\" or \"MJPG\""));
     c.pixel_format = *pf;
     auto fps = t.number_or("fps", 0);
     if (!fps) return tl::unexpected(fps.error());
@@ -93,7 +95,8 @@ Result<CameraCalibration> parse_camera_calibration(std::string_view text, const 
     if (!centre) return tl::unexpected(centre.error());
     if (!*first && !*centre)
       return tl::unexpected(t.error_at("", "needs first_row (a straight band) or centre_row_coeffs (a curved one)"));
-    if (*first && *centre) return tl::unexpected(t.error_at("centre_row_coeffs", "give first_row or centre_row_coeffs, not both"));
+    if (*first && *centre)
+      return tl::unexpected(t.error_at("centre_row_coeffs", "give first_row or centre_row_coeffs, not both"));
     if (*first) {
       if (**first < 0) return tl::unexpected(t.error_at("first_row", "must be >= 0"));
       c.band.first_row = static_cast<int>(**first);
@@ -107,7 +110,8 @@ Result<CameraCalibration> parse_camera_calibration(std::string_view text, const 
     auto smile = t.number_or("line_smile", 0);
     if (!smile) return tl::unexpected(smile.error());
     if (std::fabs(*tilt) > 1) return tl::unexpected(t.error_at("line_tilt", "must be within -1 ... 1 columns per row"));
-    if (std::fabs(*smile) > 0.1) return tl::unexpected(t.error_at("line_smile", "must be within -0.1 ... 0.1 columns per row^2"));
+    if (std::fabs(*smile) > 0.1)
+      return tl::unexpected(t.error_at("line_smile", "must be within -0.1 ... 0.1 columns per row^2"));
     c.band.line_tilt = *tilt;
     c.band.line_smile = *smile;
   }
@@ -121,12 +125,14 @@ Result<CameraCalibration> parse_camera_calibration(std::string_view text, const 
     auto coeffs = t.number_array("coeffs");
     if (!coeffs) return tl::unexpected(coeffs.error());
     if (!*coeffs || (*coeffs)->size() < 2 || (*coeffs)->size() > 6)
-      return tl::unexpected(t.error_at(*coeffs ? "coeffs" : "", "coeffs needs 2 ... 6 numbers (pixel -> nm, lowest order first)"));
+      return tl::unexpected(
+          t.error_at(*coeffs ? "coeffs" : "", "coeffs needs 2 ... 6 numbers (pixel -> nm, lowest order first)"));
     if ((**coeffs)[1] == 0) return tl::unexpected(t.error_at("coeffs", "the linear term is 0: no dispersion"));
     c.wavelength_coeffs = **coeffs;
     auto ex = t.number("excitation_nm");
     if (!ex) return tl::unexpected(ex.error());
-    if (*ex && (**ex < 200 || **ex > 2000)) return tl::unexpected(t.error_at("excitation_nm", "must be 200 ... 2000 nm"));
+    if (*ex && (**ex < 200 || **ex > 2000))
+      return tl::unexpected(t.error_at("excitation_nm", "must be 200 ... 2000 nm"));
     c.excitation_nm = *ex;
   }
 
@@ -167,7 +173,8 @@ Result<CameraCalibration> load_camera_calibration(const std::filesystem::path& p
 }
 
 std::string format_camera_calibration(const CameraCalibration& c) {
-  std::string s = "# Camera spectrometer calibration (ramanbench). Band rows, tilt/smile and pixel -> nm.\n\n[device]\n";
+  std::string s =
+      "# Camera spectrometer calibration (ramanbench). Band rows, tilt/smile and pixel -> nm.\n\n[device]\n";
   s += fmt::format("name = \"{}\"\n", c.name);
   if (!c.device.empty()) s += fmt::format("device = \"{}\"\n", c.device);
   if (c.width > 0) s += fmt::format("width = {}\n", c.width);
@@ -181,8 +188,8 @@ std::string format_camera_calibration(const CameraCalibration& c) {
     s += fmt::format("first_row = {}\n", c.band.first_row);
   else
     s += fmt::format("centre_row_coeffs = {}\n", number_list(c.band.centre_row_coeffs));
-  s += fmt::format("line_tilt = {}\nline_smile = {}\n\n[wavelength]\ncoeffs = {}\n", c.band.line_tilt, c.band.line_smile,
-                   number_list(c.wavelength_coeffs));
+  s += fmt::format("line_tilt = {}\nline_smile = {}\n\n[wavelength]\ncoeffs = {}\n", c.band.line_tilt,
+                   c.band.line_smile, number_list(c.wavelength_coeffs));
   if (c.excitation_nm) s += fmt::format("excitation_nm = {}\n", *c.excitation_nm);
   if (c.response_gamma) s += fmt::format("\n[response]\ngamma = {}\n", *c.response_gamma);
   if (!c.dark_frames.empty())
@@ -193,8 +200,9 @@ std::string format_camera_calibration(const CameraCalibration& c) {
 Result<void> check_calibration_fits(const CameraCalibration& c, int width, int height) {
   const std::string where = c.source.empty() ? std::string("calibration") : c.source.string();
   if ((c.width > 0 && c.width != width) || (c.height > 0 && c.height != height))
-    return fail(Errc::invalid_argument, fmt::format("{}: frame is {}x{}, calibration expects {}x{} (device.width, device.height)",
-                                                    where, width, height, c.width, c.height));
+    return fail(Errc::invalid_argument,
+                fmt::format("{}: frame is {}x{}, calibration expects {}x{} (device.width, device.height)", where, width,
+                            height, c.width, c.height));
   const double half = (c.band.rows - 1) / 2.0;
   const int step = std::max(1, width / 64);
   for (int x = 0; x < width; x += step) {

@@ -16,8 +16,8 @@ CameraImage CameraImage::blank(int width, int height, int channels, int bit_dept
   im.height = height;
   im.channels = channels;
   im.bit_depth = bit_depth;
-  im.samples.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
-                        static_cast<std::size_t>(channels), 0);
+  im.samples.assign(
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels), 0);
   return im;
 }
 

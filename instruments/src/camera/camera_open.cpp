@@ -40,8 +40,9 @@ Result<CameraUri> parse_camera_uri(std::string_view uri, std::initializer_list<s
   if (out.kind == CameraUri::Kind::sim && out.target != "camera")
     return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': expected sim:camera");
   if (out.target.empty())
-    return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': missing " +
-                                            (out.kind == CameraUri::Kind::file ? "file or pattern" : "device index or path"));
+    return fail(Errc::invalid_argument,
+                "uri '" + std::string(uri) + "': missing " +
+                    (out.kind == CameraUri::Kind::file ? "file or pattern" : "device index or path"));
   if (q != std::string_view::npos) {
     std::string_view items = rest.substr(q + 1);
     while (!items.empty()) {
@@ -51,7 +52,8 @@ Result<CameraUri> parse_camera_uri(std::string_view uri, std::initializer_list<s
       if (item.empty()) continue;
       const auto eq = item.find('=');
       if (eq == std::string_view::npos || eq == 0)
-        return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': query item '" + std::string(item) + "' is not KEY=VALUE");
+        return fail(Errc::invalid_argument,
+                    "uri '" + std::string(uri) + "': query item '" + std::string(item) + "' is not KEY=VALUE");
       const auto key = item.substr(0, eq);
       bool ok = false;
       std::string list;
@@ -60,7 +62,8 @@ Result<CameraUri> parse_camera_uri(std::string_view uri, std::initializer_list<s
         list += (list.empty() ? "" : ", ") + std::string(k);
       }
       if (!ok)
-        return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': unknown key '" + std::string(key) + "' (" + list + ")");
+        return fail(Errc::invalid_argument,
+                    "uri '" + std::string(uri) + "': unknown key '" + std::string(key) + "' (" + list + ")");
       out.query[std::string(key)] = std::string(item.substr(eq + 1));
     }
   }
@@ -72,7 +75,8 @@ Result<double> number_param(const CameraUri& u, const std::string& key, std::str
   double x = 0;
   auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
   if (ec != std::errc{} || p != v.data() + v.size() || !(x > 0))
-    return fail(Errc::invalid_argument, "uri '" + std::string(uri) + "': key '" + key + "': '" + v + "' is not a positive number");
+    return fail(Errc::invalid_argument,
+                "uri '" + std::string(uri) + "': key '" + key + "': '" + v + "' is not a positive number");
   return x;
 }
 
@@ -110,7 +114,8 @@ Result<std::unique_ptr<CameraSpectrometer>> open_camera_spectrometer(std::string
     LaserIllumination ill{true, 100, 785};
     if (u->query.count("laser")) {
       auto spec = parse_laser_spec(u->query.at("laser"));
-      if (!spec) return tl::unexpected(Error{spec.error().code, "uri '" + std::string(text) + "': " + spec.error().message});
+      if (!spec)
+        return tl::unexpected(Error{spec.error().code, "uri '" + std::string(text) + "': " + spec.error().message});
       ill = {spec->emitting, spec->power_mw, spec->wavelength_nm};
     }
     scene.laser = options.laser ? options.laser : LaserIlluminationFn([ill] { return ill; });
@@ -126,7 +131,8 @@ Result<std::unique_ptr<CameraSpectrometer>> open_camera_spectrometer(std::string
       const auto& s = u->query.at("seed");
       auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), seed);
       if (ec != std::errc{} || p != s.data() + s.size())
-        return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': key 'seed': '" + s + "' is not an integer");
+        return fail(Errc::invalid_argument,
+                    "uri '" + std::string(text) + "': key 'seed': '" + s + "' is not an integer");
     }
     // virtual_time: a manual clock owned by the device, so exposures take no wall-clock time.
     std::unique_ptr<ManualClock> manual;
@@ -185,7 +191,8 @@ Result<std::unique_ptr<CameraSpectrometer>> open_camera_spectrometer(std::string
   if (u->query.count("loop")) {
     const auto& l = u->query.at("loop");
     if (l != "0" && l != "1")
-      return fail(Errc::invalid_argument, "uri '" + std::string(text) + "': key 'loop': expected 0 or 1, got '" + l + "'");
+      return fail(Errc::invalid_argument,
+                  "uri '" + std::string(text) + "': key 'loop': expected 0 or 1, got '" + l + "'");
     vo.loop = l == "1";
   }
   Result<std::unique_ptr<FrameSource>> src =
@@ -198,15 +205,21 @@ Result<std::unique_ptr<CameraSpectrometer>> open_camera_spectrometer(std::string
     VideoCaptureOptions dark_options = vo;
     dark_options.loop = true;
     auto dark_src = open_file_source(cal->dark_frames.string(), dark_options);
-    if (!dark_src) return tl::unexpected(Error{dark_src.error().code, cal->source.string() + ": key 'dark.frames': " + dark_src.error().message});
+    if (!dark_src)
+      return tl::unexpected(
+          Error{dark_src.error().code, cal->source.string() + ": key 'dark.frames': " + dark_src.error().message});
     std::vector<CameraImage> frames;
     for (int k = 0; k < cal->dark_frame_count; ++k) {
       auto f = (*dark_src)->grab(std::chrono::milliseconds(2000));
-      if (!f) return tl::unexpected(Error{f.error().code, cal->source.string() + ": key 'dark.frames': " + f.error().message});
+      if (!f)
+        return tl::unexpected(
+            Error{f.error().code, cal->source.string() + ": key 'dark.frames': " + f.error().message});
       frames.push_back(std::move(*f));
     }
     auto dark = average_band(frames, *cal);
-    if (!dark) return tl::unexpected(Error{dark.error().code, cal->source.string() + ": key 'dark.frames': " + dark.error().message});
+    if (!dark)
+      return tl::unexpected(
+          Error{dark.error().code, cal->source.string() + ": key 'dark.frames': " + dark.error().message});
     (*s)->set_dark(std::move(*dark), cal->dark_frame_count);
   }
   return s;

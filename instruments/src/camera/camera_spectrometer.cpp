@@ -35,11 +35,13 @@ Result<std::unique_ptr<CameraSpectrometer>> CameraSpectrometer::open(std::unique
                                                                      CameraCalibration calibration,
                                                                      CameraSpectrometerOptions options) {
   if (!source) return fail(Errc::invalid_argument, "camera: no frame source");
-  std::unique_ptr<CameraSpectrometer> s(new CameraSpectrometer(std::move(source), std::move(calibration), std::move(options)));
+  std::unique_ptr<CameraSpectrometer> s(
+      new CameraSpectrometer(std::move(source), std::move(calibration), std::move(options)));
   auto& self = *s;
   self.notes_ = self.source_->setting_notes();
   // Drivers round or ignore settings they cannot do; say so once, the metadata keeps them too.
-  for (const auto& n : self.notes_) std::fprintf(stderr, "ramanbench: %s: %s\n", self.source_->describe().c_str(), n.c_str());
+  for (const auto& n : self.notes_)
+    std::fprintf(stderr, "ramanbench: %s: %s\n", self.source_->describe().c_str(), n.c_str());
   // The first frame fixes the pixel count and proves the source delivers at all.
   auto first = self.source_->grab(self.options_.frame_timeout);
   if (!first) return tl::unexpected(first.error());
@@ -123,9 +125,7 @@ Result<void> CameraSpectrometer::set_averaging(int scans) {
   return {};
 }
 
-std::optional<double> CameraSpectrometer::saturation_counts() const {
-  return static_cast<double>(max_value_);
-}
+std::optional<double> CameraSpectrometer::saturation_counts() const { return static_cast<double>(max_value_); }
 
 Result<void> CameraSpectrometer::reconnect() {
   if (auto r = source_->reopen(); !r) return r;
@@ -188,11 +188,14 @@ void CameraSpectrometer::set_dark(std::vector<double> dark_band, int frames) {
 }
 
 Result<SpectrumFrame> CameraSpectrometer::acquire(const AcquireOptions& options, std::stop_token stop) {
-  if (options.electric_dark) return fail(Errc::unsupported, "camera: no optically masked pixels (store a dark instead)");
+  if (options.electric_dark)
+    return fail(Errc::unsupported, "camera: no optically masked pixels (store a dark instead)");
   if (options.nonlinearity && !calibration_.response_gamma)
-    return fail(Errc::unsupported, "camera: no linearity calibration ([response] gamma) for the nonlinearity correction");
+    return fail(Errc::unsupported,
+                "camera: no linearity calibration ([response] gamma) for the nonlinearity correction");
   if (!dark_.empty() && dark_.size() != static_cast<std::size_t>(width_))
-    return fail(Errc::invalid_argument, fmt::format("camera: stored dark has {} columns, frames have {}", dark_.size(), width_));
+    return fail(Errc::invalid_argument,
+                fmt::format("camera: stored dark has {} columns, frames have {}", dark_.size(), width_));
   if (auto d = drop_queued(stop); !d) return tl::unexpected(d.error());
   SpectrumFrame out;
   out.counts.assign(static_cast<std::size_t>(width_), 0.0);
@@ -215,11 +218,13 @@ Result<SpectrumFrame> CameraSpectrometer::acquire(const AcquireOptions& options,
   for (auto& v : out.counts) v /= averaging_;
   const auto& band = calibration_.band;
   if (band.straight())
-    out.processing.push_back(fmt::format("camera band: rows {}..{} summed per column", band.first_row,
-                                         band.first_row + band.rows - 1));
+    out.processing.push_back(
+        fmt::format("camera band: rows {}..{} summed per column", band.first_row, band.first_row + band.rows - 1));
   else
-    out.processing.push_back(fmt::format("camera band: {} rows along the calibrated centre, tilt {} smile {} "
-                                         "corrected by linear interpolation", band.rows, band.line_tilt, band.line_smile));
+    out.processing.push_back(
+        fmt::format("camera band: {} rows along the calibrated centre, tilt {} smile {} "
+                    "corrected by linear interpolation",
+                    band.rows, band.line_tilt, band.line_smile));
   if (calibration_.flip_horizontal) out.processing.insert(out.processing.begin(), "camera: columns flipped");
   if (calibration_.response_gamma)
     out.processing.push_back(fmt::format("camera response linearised (gamma {})", *calibration_.response_gamma));
@@ -245,7 +250,7 @@ std::vector<std::pair<std::string, std::string>> CameraSpectrometer::settings_me
     m.emplace_back("gain_achieved", achieved_gain_ ? fmt::format("{}", *achieved_gain_) : "unknown");
   m.emplace_back("camera_band_rows", std::to_string(calibration_.band.rows));
   m.emplace_back("intensity", calibration_.response_gamma ? "linearised (gamma calibration)"
-                                                           : "qualitative (no linearity calibration)");
+                                                          : "qualitative (no linearity calibration)");
   if (!calibration_.source.empty()) m.emplace_back("camera_calibration", calibration_.source.string());
   for (std::size_t i = 0; i < notes_.size(); ++i) m.emplace_back(fmt::format("camera_note_{}", i + 1), notes_[i]);
   return m;

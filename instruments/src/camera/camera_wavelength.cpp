@@ -12,13 +12,14 @@ Result<CameraWavelengthFit> calibrate_camera_wavelength(std::span<const CameraIm
                                                         std::span<const double> dark_band,
                                                         const spectra::WavelengthCalibrationOptions& options) {
   if (calibration.wavelength_coeffs.size() < 2)
-    return fail(Errc::invalid_argument, "calibrate-camera: the calibration needs a rough [wavelength] coeffs to start from");
+    return fail(Errc::invalid_argument,
+                "calibrate-camera: the calibration needs a rough [wavelength] coeffs to start from");
   auto band = average_band(lamp_frames, calibration);
   if (!band) return tl::unexpected(band.error());
   if (!dark_band.empty()) {
     if (dark_band.size() != band->size())
-      return fail(Errc::invalid_argument, fmt::format("calibrate-camera: dark has {} columns, lamp frames {}",
-                                                      dark_band.size(), band->size()));
+      return fail(Errc::invalid_argument,
+                  fmt::format("calibrate-camera: dark has {} columns, lamp frames {}", dark_band.size(), band->size()));
     for (std::size_t i = 0; i < band->size(); ++i) (*band)[i] -= dark_band[i];
   }
   std::vector<double> px(band->size());

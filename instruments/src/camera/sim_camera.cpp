@@ -36,7 +36,10 @@ double solve_column(const std::vector<double>& coeffs, double nm, double width) 
 }  // namespace
 
 SimCameraSource::SimCameraSource(SimCameraOptics optics, SimCameraScene scene, std::uint64_t seed, Clock* clock)
-    : optics_(std::move(optics)), scene_(std::move(scene)), rng_(seed), clock_(clock ? clock : &SteadyClock::instance()) {
+    : optics_(std::move(optics)),
+      scene_(std::move(scene)),
+      rng_(seed),
+      clock_(clock ? clock : &SteadyClock::instance()) {
   queued_exposure_us_.assign(k_queue_depth, exposure_us_);
 }
 
@@ -92,7 +95,8 @@ CameraImage SimCameraSource::render(double exposure_ms) {
   const double inv_gamma = 1.0 / optics_.gamma;
   const double inv_two_sigma2 = 0.5 / (optics_.band_sigma_rows * optics_.band_sigma_rows);
   std::vector<double> centre(static_cast<std::size_t>(w));
-  for (int x = 0; x < w; ++x) centre[static_cast<std::size_t>(x)] = spectra::evaluate_polynomial(optics_.centre_row_coeffs, x);
+  for (int x = 0; x < w; ++x)
+    centre[static_cast<std::size_t>(x)] = spectra::evaluate_polynomial(optics_.centre_row_coeffs, x);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const double d = y - centre[static_cast<std::size_t>(x)];

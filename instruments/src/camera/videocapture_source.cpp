@@ -53,12 +53,14 @@ class VideoCaptureSource final : public FrameSource {
         const bool by_index = is_digits(target_);
         const bool ok = by_index ? cap_.open(std::stoi(target_), cv::CAP_V4L2) : cap_.open(target_, cv::CAP_V4L2);
         if (!ok || !cap_.isOpened())
-          return fail(Errc::not_found, "camera '" + target_ + "': cannot open the V4L2 device (missing, busy or no permission)");
+          return fail(Errc::not_found,
+                      "camera '" + target_ + "': cannot open the V4L2 device (missing, busy or no permission)");
         configure_v4l2();
       } else {
         const int api = kind_ == Kind::images ? cv::CAP_IMAGES : cv::CAP_ANY;
         if (!cap_.open(target_, api) || !cap_.isOpened())
-          return fail(Errc::not_found, "camera-file '" + target_ + "': cannot open (no such file, or no decoder for it)");
+          return fail(Errc::not_found,
+                      "camera-file '" + target_ + "': cannot open (no such file, or no decoder for it)");
         const double count = cap_.get(cv::CAP_PROP_FRAME_COUNT);
         frame_count_ = count > 0 && std::isfinite(count) ? static_cast<long>(count) : -1;
       }
@@ -104,8 +106,7 @@ class VideoCaptureSource final : public FrameSource {
                                            pattern_file(target_, static_cast<int>(first_index_ + position_)) +
                                            ") cannot be decoded");
       if (position_ == 0) return fail(Errc::device, describe() + ": delivers no frames");
-      if (!options_.loop)
-        return fail(Errc::device, describe() + ": no more frames after " + std::to_string(position_));
+      if (!options_.loop) return fail(Errc::device, describe() + ": no more frames after " + std::to_string(position_));
       if (auto r = open(); !r) return tl::unexpected(r.error());
       try {
         ok = cap_.read(m);
@@ -153,8 +154,8 @@ class VideoCaptureSource final : public FrameSource {
     const bool accepted = cap_.set(prop, value);
     const double got = cap_.get(prop);
     if (!accepted || std::fabs(got - value) > 1e-6 * std::max(1.0, std::fabs(value)))
-      notes_.push_back(fmt::format("{} requested {}, camera reports {}{}", name, value, got,
-                                   accepted ? "" : " (set refused)"));
+      notes_.push_back(
+          fmt::format("{} requested {}, camera reports {}{}", name, value, got, accepted ? "" : " (set refused)"));
   }
   void configure_v4l2() {
     if (options_.pixel_format.size() == 4) {

@@ -62,8 +62,8 @@ class HidapiTransport final : public HidTransport {
     const int n = hid_read_timeout(dev_, buffer.data(), buffer.size(), static_cast<int>(timeout.count()));
     if (n < 0) return hid_fail(HidErrc::no_device, "hid_read on " + info_.path + ": " + last_error(dev_));
     if (n == 0)
-      return hid_fail(HidErrc::timeout, "no input report on " + info_.path + " within " +
-                                            std::to_string(timeout.count()) + " ms");
+      return hid_fail(HidErrc::timeout,
+                      "no input report on " + info_.path + " within " + std::to_string(timeout.count()) + " ms");
     return static_cast<std::size_t>(n);
   }
 
@@ -100,9 +100,10 @@ HidResult<std::unique_ptr<HidTransport>> open_hidapi_transport(const HidSelector
     hid_device* dev = hid_open_path(info.path.c_str());
     if (!dev) {
       const std::string why = narrow(hid_error(nullptr));
-      return hid_fail(info.access_problem.empty() ? HidErrc::io : HidErrc::access,
-                      "cannot open " + info.path + " (" + ids + "): " + (why.empty() ? "hid_open_path failed" : why) +
-                          (info.access_problem.empty() ? "" : "; install assets/udev/60-ramanbench.rules (see README)"));
+      return hid_fail(
+          info.access_problem.empty() ? HidErrc::io : HidErrc::access,
+          "cannot open " + info.path + " (" + ids + "): " + (why.empty() ? "hid_open_path failed" : why) +
+              (info.access_problem.empty() ? "" : "; install assets/udev/60-ramanbench.rules (see README)"));
     }
     return std::unique_ptr<HidTransport>(std::make_unique<HidapiTransport>(dev, info));
   }

@@ -21,7 +21,8 @@ std::vector<DiscoveredDevice> discover_power_meters() {
                (d.product.empty() ? std::string("PWR-SEN") : d.product);
     dev.detail = d.path;
     if (!d.access_problem.empty())
-      dev.detail += "; cannot open (" + d.access_problem + "): install assets/udev/60-ramanbench.rules (see README) and replug";
+      dev.detail +=
+          "; cannot open (" + d.access_problem + "): install assets/udev/60-ramanbench.rules (see README) and replug";
     out.push_back(std::move(dev));
   }
   return out;

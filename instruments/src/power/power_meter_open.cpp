@@ -20,8 +20,9 @@ Result<double> double_param(const DeviceUri& u, std::string_view key, double fal
   double x = 0;
   auto [p, ec] = std::from_chars(v->data(), v->data() + v->size(), x);
   if (ec != std::errc{} || p != v->data() + v->size() || !std::isfinite(x) || x < min || x > max)
-    return fail(Errc::invalid_argument, "uri '" + u.text + "': " + std::string(key) + " '" + *v + "' is not a number in [" +
-                                            std::to_string(min) + ", " + std::to_string(max) + "]");
+    return fail(Errc::invalid_argument, "uri '" + u.text + "': " + std::string(key) + " '" + *v +
+                                            "' is not a number in [" + std::to_string(min) + ", " +
+                                            std::to_string(max) + "]");
   return x;
 }
 
@@ -29,7 +30,8 @@ Result<std::uint16_t> hex16(const std::string& text, std::string_view what, cons
   unsigned v = 0;
   auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v, 16);
   if (text.empty() || text.size() > 4 || ec != std::errc{} || p != text.data() + text.size())
-    return fail(Errc::invalid_argument, "uri '" + u.text + "': " + std::string(what) + " '" + text + "' is not 4 hex digits");
+    return fail(Errc::invalid_argument,
+                "uri '" + u.text + "': " + std::string(what) + " '" + text + "' is not 4 hex digits");
   return static_cast<std::uint16_t>(v);
 }
 
@@ -58,7 +60,8 @@ Result<std::unique_ptr<PowerMeter>> open_power_meter(std::string_view text, cons
     auto pid = hex16(u->authority.substr(colon + 1), "product id", *u);
     if (!pid) return tl::unexpected(pid.error());
     if (*vid != pwrsen::k_vendor_id || *pid != pwrsen::k_product_id)
-      return fail(Errc::unsupported, "uri '" + u->text + "': not a known HID power meter (hid://20ce:0011, Mini-Circuits PWR-SEN)");
+      return fail(Errc::unsupported,
+                  "uri '" + u->text + "': not a known HID power meter (hid://20ce:0011, Mini-Circuits PWR-SEN)");
     auto profile = profile_param(*u);
     if (!profile) return tl::unexpected(profile.error());
     o.profile = *profile;
@@ -67,7 +70,9 @@ Result<std::unique_ptr<PowerMeter>> open_power_meter(std::string_view text, cons
     return open_pwrsen_power_meter(std::move(opener), std::move(o));
   }
   if (u->scheme == "sim" && u->path == "power-meter") {
-    if (auto r = u->allow_only_params({"coupling", "offset_mw", "noise_mw", "laser", "seed", "serial", "profile", "padding"}); !r)
+    if (auto r = u->allow_only_params(
+            {"coupling", "offset_mw", "noise_mw", "laser", "seed", "serial", "profile", "padding"});
+        !r)
       return tl::unexpected(r.error());
     SimPowerMeterOptions sim;
     auto coupling = double_param(*u, "coupling", 1.0, 0.0, 1.0);
@@ -85,10 +90,14 @@ Result<std::unique_ptr<PowerMeter>> open_power_meter(std::string_view text, cons
     sim.noise_mw = *noise;
     sim.seed = static_cast<std::uint64_t>(*seed);
     if (auto pad = u->param("padding")) {
-      if (*pad == "zero") sim.pad_byte = 0x00;
-      else if (*pad == "ff") sim.pad_byte = 0xFF;
-      else if (*pad == "space") sim.pad_byte = ' ';
-      else return fail(Errc::invalid_argument, "uri '" + u->text + "': padding '" + *pad + "' (zero, ff, space)");
+      if (*pad == "zero")
+        sim.pad_byte = 0x00;
+      else if (*pad == "ff")
+        sim.pad_byte = 0xFF;
+      else if (*pad == "space")
+        sim.pad_byte = ' ';
+      else
+        return fail(Errc::invalid_argument, "uri '" + u->text + "': padding '" + *pad + "' (zero, ff, space)");
     }
     o.profile = *profile;
     LaserIlluminationFn laser = options.laser;

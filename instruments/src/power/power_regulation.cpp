@@ -21,8 +21,9 @@ Result<PowerRegulationResult> regulate_power_at_sample(const std::function<Resul
                                                        double initial_setpoint_mw, const PowerRegulationOptions& o) {
   if (!(o.target_mw > 0) || !(o.max_setpoint_mw > 0) || !(o.tolerance_fraction > 0) || o.max_steps < 1 ||
       o.readings_per_step < 1)
-    return fail(Errc::invalid_argument, "power regulation: target_mw, max_setpoint_mw and tolerance must be > 0, "
-                                        "max_steps and readings_per_step >= 1");
+    return fail(Errc::invalid_argument,
+                "power regulation: target_mw, max_setpoint_mw and tolerance must be > 0, "
+                "max_steps and readings_per_step >= 1");
   PowerRegulationResult out;
   double setpoint = std::clamp(initial_setpoint_mw, 0.0, o.max_setpoint_mw);
   for (int step = 0; step <= o.max_steps; ++step) {
@@ -40,8 +41,8 @@ Result<PowerRegulationResult> regulate_power_at_sample(const std::function<Resul
     if (std::abs(measured - o.target_mw) <= o.tolerance_fraction * o.target_mw) return out;
     if (step == o.max_steps) break;
     if (measured < o.min_measurable_mw)
-      return fail(Errc::device, "power regulation: the power meter reads " + mw(measured) + " at setpoint " + mw(setpoint) +
-                                    ": is the laser emitting onto the sensor?");
+      return fail(Errc::device, "power regulation: the power meter reads " + mw(measured) + " at setpoint " +
+                                    mw(setpoint) + ": is the laser emitting onto the sensor?");
     double next = setpoint * o.target_mw / measured;
     if (out.steps.size() >= 2) {
       const auto& a = out.steps[out.steps.size() - 2];
@@ -51,15 +52,17 @@ Result<PowerRegulationResult> regulate_power_at_sample(const std::function<Resul
     }
     if (next > o.max_setpoint_mw) {
       if (setpoint >= o.max_setpoint_mw)
-        return fail(Errc::invalid_argument, "power regulation: " + mw(o.target_mw) + " at the sample needs more than the "
-                                                "laser's " + mw(o.max_setpoint_mw) + " (reads " + mw(measured) + " there)");
+        return fail(Errc::invalid_argument, "power regulation: " + mw(o.target_mw) +
+                                                " at the sample needs more than the "
+                                                "laser's " +
+                                                mw(o.max_setpoint_mw) + " (reads " + mw(measured) + " there)");
       next = o.max_setpoint_mw;
     }
     setpoint = std::max(next, 0.0);
   }
-  return fail(Errc::numerical, "power regulation: " + std::to_string(o.max_steps) + " steps did not reach " + mw(o.target_mw) +
-                                   " within " + std::to_string(o.tolerance_fraction * 100) + " % (last: " + mw(out.measured_mw) +
-                                   " at setpoint " + mw(out.setpoint_mw) + ")");
+  return fail(Errc::numerical, "power regulation: " + std::to_string(o.max_steps) + " steps did not reach " +
+                                   mw(o.target_mw) + " within " + std::to_string(o.tolerance_fraction * 100) +
+                                   " % (last: " + mw(out.measured_mw) + " at setpoint " + mw(out.setpoint_mw) + ")");
 }
 
 }  // namespace ramanbench::instruments

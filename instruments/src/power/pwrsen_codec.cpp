@@ -74,8 +74,9 @@ Result<double> parse_strict_decimal(std::string_view text) {
   }
   if (!ok || i != text.size()) {
     const std::size_t at = ok ? i : std::min(i, text.size());
-    return fail(Errc::parse_error, "'" + std::string(text) + "' is not a decimal number (character " + std::to_string(at) +
-                                       (at < text.size() ? " is " + byte_text(static_cast<std::uint8_t>(text[at])) : " missing") + ")");
+    return fail(Errc::parse_error,
+                "'" + std::string(text) + "' is not a decimal number (character " + std::to_string(at) +
+                    (at < text.size() ? " is " + byte_text(static_cast<std::uint8_t>(text[at])) : " missing") + ")");
   }
   // from_chars: locale-independent, and it rejects nothing the grammar above let through
   // except a leading '+', which it does not take.
@@ -99,8 +100,8 @@ Result<double> decode_power_dbm(std::span<const std::uint8_t> reply) {
   for (; i <= 6 && !is_padding(reply[i]); ++i) {
     const auto c = reply[i];
     if (!((c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+'))
-      return fail(Errc::device, "power reply byte " + std::to_string(i) + " is " + byte_text(c) +
-                                    ", not part of a dBm value");
+      return fail(Errc::device,
+                  "power reply byte " + std::to_string(i) + " is " + byte_text(c) + ", not part of a dBm value");
     text += static_cast<char>(c);
   }
   for (std::size_t j = i; j <= 7; ++j) {

@@ -211,7 +211,9 @@ HidResult<void> SimPowerSensor::write_report(std::span<const std::uint8_t> data)
     case pwrsen_sim::cmd_serial:
       queue_locked(text_reply(pwrsen_sim::cmd_serial, description_.serial), now + k_text_reply);
       break;
-    case pwrsen_sim::cmd_temperature: queue_locked(text_reply(pwrsen_sim::cmd_temperature, "+27.25"), now + k_text_reply); break;
+    case pwrsen_sim::cmd_temperature:
+      queue_locked(text_reply(pwrsen_sim::cmd_temperature, "+27.25"), now + k_text_reply);
+      break;
     default: ++malformed_writes_; break;  // unknown commands go unanswered
   }
   return {};

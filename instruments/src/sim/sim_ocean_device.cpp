@@ -63,9 +63,7 @@ UsbResult<void> SimOceanDevice::on_bulk_out(std::uint8_t endpoint, std::span<con
   if (endpoint != so::k_ep_out || data.empty()) return usb_fail(UsbErrc::stall, "bulk out on a wrong endpoint");
   const SimTime now = clock_->now();
   switch (data[0]) {
-    case so::k_init:
-      clear_in_queues();
-      return {};
+    case so::k_init: clear_in_queues(); return {};
     case so::k_integration: {
       if (data.size() < 5) return {};  // the firmware ignores a truncated command
       std::uint32_t v = 0;
@@ -73,8 +71,7 @@ UsbResult<void> SimOceanDevice::on_bulk_out(std::uint8_t endpoint, std::span<con
       integration_us_ = v;
       return {};
     }
-    case so::k_trigger_mode:
-      return {};
+    case so::k_trigger_mode: return {};
     case so::k_get_info: {
       if (data.size() < 2) return {};
       auto r = so::slot_reply(unit_, data[1]);
@@ -91,7 +88,8 @@ UsbResult<void> SimOceanDevice::on_bulk_out(std::uint8_t endpoint, std::span<con
       const auto px = faults_.pixel_count_override.value_or(unit_.variant->pixels);
       reply[0] = static_cast<std::uint8_t>(px & 0xFF);
       reply[1] = static_cast<std::uint8_t>(px >> 8);
-      for (int i = 0; i < 4; ++i) reply[static_cast<std::size_t>(2 + i)] = static_cast<std::uint8_t>(integration_us_ >> (8 * i));
+      for (int i = 0; i < 4; ++i)
+        reply[static_cast<std::size_t>(2 + i)] = static_cast<std::uint8_t>(integration_us_ >> (8 * i));
       reply[14] = unit_.full_speed ? 0x00 : 0x80;  // the link speed
       queue_in(so::k_ep_low_speed_in, std::move(reply), now);
       return {};
@@ -113,8 +111,7 @@ UsbResult<void> SimOceanDevice::on_bulk_out(std::uint8_t endpoint, std::span<con
       }
       return {};
     }
-    default:
-      return {};  // unknown opcodes are ignored, as the firmware does
+    default: return {};  // unknown opcodes are ignored, as the firmware does
   }
 }
 

@@ -117,8 +117,8 @@ Result<Unit> unit_from_dump(const Variant& variant, std::span<const std::uint8_t
   for (std::size_t s = 0; s < k_slots; ++s) {
     const auto* r = bytes.data() + s * k_reply_bytes;
     if (r[0] != k_get_info || r[1] != s)
-      return fail(Errc::parse_error, std::string(source) + ": byte " + std::to_string(s * k_reply_bytes) +
-                                         ": reply " + std::to_string(s) + " echoes " + std::to_string(r[0]) + " " +
+      return fail(Errc::parse_error, std::string(source) + ": byte " + std::to_string(s * k_reply_bytes) + ": reply " +
+                                         std::to_string(s) + " echoes " + std::to_string(r[0]) + " " +
                                          std::to_string(r[1]) + ", expected 5 " + std::to_string(s));
     for (std::size_t i = 0; i < k_slot_data; ++i) u.slots[s][i] = r[2 + i];
   }

@@ -20,8 +20,8 @@ std::string default_sim_serial(std::string_view model, int index) {
 }
 
 Result<std::shared_ptr<SimUsbDevice>> make_sim_spectrometer_device(std::string_view model, SimScene scene,
-                                                                    std::shared_ptr<SimSpectroClock> clock,
-                                                                    const SimUnitOptions& o) {
+                                                                   std::shared_ptr<SimSpectroClock> clock,
+                                                                   const SimUnitOptions& o) {
   if (!clock) clock = make_steady_sim_clock();
   const std::string serial = !o.serial.empty() ? o.serial : default_sim_serial(model, o.index);
   if (const auto* variant = sim_ocean::find_variant(model)) {
@@ -31,7 +31,8 @@ Result<std::shared_ptr<SimUsbDevice>> make_sim_spectrometer_device(std::string_v
       if (!u) return tl::unexpected(u.error());
       unit = std::move(*u);
       if (!o.serial.empty()) unit.set_text(0, o.serial);
-      if (scene.range_nm) return fail(Errc::invalid_argument, "range_nm and eeprom= both set the wavelength axis; give one");
+      if (scene.range_nm)
+        return fail(Errc::invalid_argument, "range_nm and eeprom= both set the wavelength axis; give one");
     } else {
       unit = sim_ocean::make_unit(*variant, serial, scene.range_nm);
     }
@@ -40,7 +41,8 @@ Result<std::shared_ptr<SimUsbDevice>> make_sim_spectrometer_device(std::string_v
       const auto l = default_sim_laser(model);
       scene.laser = [l] { return l; };
     }
-    return std::shared_ptr<SimUsbDevice>(std::make_shared<SimOceanDevice>(std::move(unit), std::move(scene), std::move(clock)));
+    return std::shared_ptr<SimUsbDevice>(
+        std::make_shared<SimOceanDevice>(std::move(unit), std::move(scene), std::move(clock)));
   }
   if (model == "wasatch-785") {
     sim_wasatch::Unit unit;
@@ -53,10 +55,11 @@ Result<std::shared_ptr<SimUsbDevice>> make_sim_spectrometer_device(std::string_v
       f.serial_number = !o.serial.empty() ? o.serial : o.index == 0 ? f.serial_number : serial;
       unit = sim_wasatch::make_unit(f, o.wasatch_product_id);
     }
-    return std::shared_ptr<SimUsbDevice>(std::make_shared<SimWasatchDevice>(std::move(unit), std::move(scene), std::move(clock)));
+    return std::shared_ptr<SimUsbDevice>(
+        std::make_shared<SimWasatchDevice>(std::move(unit), std::move(scene), std::move(clock)));
   }
-  return fail(Errc::not_found, "unknown simulated spectrometer '" + std::string(model) +
-                                   "' (usb2000plus, usb4000, wasatch-785)");
+  return fail(Errc::not_found,
+              "unknown simulated spectrometer '" + std::string(model) + "' (usb2000plus, usb4000, wasatch-785)");
 }
 
 }  // namespace ramanbench::instruments

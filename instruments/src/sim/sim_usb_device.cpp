@@ -14,8 +14,8 @@ class SteadySimClock final : public SimSpectroClock {
     return std::chrono::duration_cast<SimTime>(std::chrono::steady_clock::now().time_since_epoch());
   }
   void sleep_until(SimTime t) override {
-    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(
-        std::chrono::duration_cast<std::chrono::steady_clock::duration>(t)));
+    std::this_thread::sleep_until(
+        std::chrono::steady_clock::time_point(std::chrono::duration_cast<std::chrono::steady_clock::duration>(t)));
   }
 };
 
@@ -38,8 +38,7 @@ std::shared_ptr<SimSpectroClock> make_steady_sim_clock() { return std::make_shar
 
 void ManualSimClock::sleep_until(SimTime t) {
   std::int64_t cur = now_ns_.load();
-  while (cur < t.count() && !now_ns_.compare_exchange_weak(cur, t.count())) {
-  }
+  while (cur < t.count() && !now_ns_.compare_exchange_weak(cur, t.count())) {}
 }
 
 SimUsbDevice::SimUsbDevice(UsbDeviceDescription description, std::shared_ptr<SimSpectroClock> clock,
@@ -71,8 +70,7 @@ std::vector<std::uint8_t> SimUsbDevice::descriptors() const {
   return d;
 }
 
-UsbResult<std::vector<std::uint8_t>> SimUsbDevice::control(const ControlSetup& setup,
-                                                           std::span<const std::uint8_t> out,
+UsbResult<std::vector<std::uint8_t>> SimUsbDevice::control(const ControlSetup& setup, std::span<const std::uint8_t> out,
                                                            std::size_t in_length) {
   if (unplugged_) return usb_fail(UsbErrc::no_device, "unplugged");
   std::lock_guard lock(mutex_);

@@ -38,9 +38,7 @@ class SimTransport final : public UsbTransport {
     for (;;) {
       auto r = device_->bulk_in(endpoint, buffer.size());
       switch (r.status) {
-        case SimBulkIn::Status::data:
-          std::memcpy(buffer.data(), r.bytes.data(), r.bytes.size());
-          return r.bytes.size();
+        case SimBulkIn::Status::data: std::memcpy(buffer.data(), r.bytes.data(), r.bytes.size()); return r.bytes.size();
         case SimBulkIn::Status::pending:
           if (r.ready_at > deadline) {
             clock.sleep_until(deadline);

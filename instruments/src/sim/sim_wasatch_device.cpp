@@ -118,7 +118,8 @@ std::vector<std::uint8_t> SimWasatchDevice::eeprom_dump() {
 
 double SimWasatchDevice::power_locked() const {
   if (!laser_enabled_ || !interlock_closed_) return 0;
-  const double duty = modulation_ && period_us_ > 0 ? static_cast<double>(width_us_) / static_cast<double>(period_us_) : 1.0;
+  const double duty =
+      modulation_ && period_us_ > 0 ? static_cast<double>(width_us_) / static_cast<double>(period_us_) : 1.0;
   return static_cast<double>(fields_.max_laser_power_mW) * std::min(1.0, duty);
 }
 
@@ -147,7 +148,8 @@ UsbResult<std::vector<std::uint8_t>> SimWasatchDevice::on_vendor_control(const C
   return r;
 }
 
-UsbResult<std::vector<std::uint8_t>> SimWasatchDevice::on_out(const ControlSetup& s, std::span<const std::uint8_t> out) {
+UsbResult<std::vector<std::uint8_t>> SimWasatchDevice::on_out(const ControlSetup& s,
+                                                              std::span<const std::uint8_t> out) {
   if (unit_.arm()) {
     if (out.size() != 8) return usb_fail(UsbErrc::stall, "ARM OUT transfers carry 8 bytes");
   } else if (fx2_takes_data_stage(s.request) && out.size() != 8) {
@@ -158,8 +160,8 @@ UsbResult<std::vector<std::uint8_t>> SimWasatchDevice::on_out(const ControlSetup
     }
     return usb_fail(UsbErrc::stall, "this FX2 command carries an 8-byte data stage");
   }
-  const std::uint64_t arg40 =
-      s.value | (static_cast<std::uint64_t>(s.index) << 16) | (out.empty() ? 0 : static_cast<std::uint64_t>(out[0]) << 32);
+  const std::uint64_t arg40 = s.value | (static_cast<std::uint64_t>(s.index) << 16) |
+                              (out.empty() ? 0 : static_cast<std::uint64_t>(out[0]) << 32);
   const std::vector<std::uint8_t> ok;
   switch (s.request) {
     case sw::op::set_integration_ms: {
@@ -228,12 +230,15 @@ UsbResult<std::vector<std::uint8_t>> SimWasatchDevice::on_in(const ControlSetup&
       const double t = temperature_locked();
       const double raw = c[1] != 0 ? (t - static_cast<double>(c[0])) / static_cast<double>(c[1]) : 0.0;
       const auto adc = static_cast<std::uint16_t>(std::clamp(raw, 0.0, 4095.0));
-      return std::vector<std::uint8_t>{static_cast<std::uint8_t>(adc >> 8), static_cast<std::uint8_t>(adc & 0xFF)};  // MSB first
+      return std::vector<std::uint8_t>{static_cast<std::uint8_t>(adc >> 8),
+                                       static_cast<std::uint8_t>(adc & 0xFF)};  // MSB first
     }
     case sw::op::get_detector_gain:  // read LSB-MSB, though it is sent MSB-LSB
-      return std::vector<std::uint8_t>{static_cast<std::uint8_t>(gain_wire_ & 0xFF), static_cast<std::uint8_t>(gain_wire_ >> 8)};
+      return std::vector<std::uint8_t>{static_cast<std::uint8_t>(gain_wire_ & 0xFF),
+                                       static_cast<std::uint8_t>(gain_wire_ >> 8)};
     case sw::op::get_detector_offset: return le(static_cast<std::uint16_t>(offset_), 2);
-    case sw::op::get_trigger_source: return std::vector<std::uint8_t>{static_cast<std::uint8_t>(external_trigger_ ? 1 : 0)};
+    case sw::op::get_trigger_source:
+      return std::vector<std::uint8_t>{static_cast<std::uint8_t>(external_trigger_ ? 1 : 0)};
     case sw::op::get_firmware: return std::vector<std::uint8_t>{11, 0, 0, 10};
     case sw::op::get_fpga: return std::vector<std::uint8_t>{'0', '0', '2', '-', '0', '0', '8'};
     case sw::op::upper:
@@ -242,7 +247,8 @@ UsbResult<std::vector<std::uint8_t>> SimWasatchDevice::on_in(const ControlSetup&
       if (s.value == sw::op::upper_laser_firing)
         return std::vector<std::uint8_t>{static_cast<std::uint8_t>(laser_enabled_ && interlock_closed_ ? 1 : 0)};
       if (s.value == sw::op::upper_get_watchdog)
-        return std::vector<std::uint8_t>{static_cast<std::uint8_t>(watchdog_s_ >> 8), static_cast<std::uint8_t>(watchdog_s_ & 0xFF)};
+        return std::vector<std::uint8_t>{static_cast<std::uint8_t>(watchdog_s_ >> 8),
+                                         static_cast<std::uint8_t>(watchdog_s_ & 0xFF)};
       return usb_fail(UsbErrc::stall, "unknown second-tier IN");
     default: return usb_fail(UsbErrc::stall, "unknown IN opcode");
   }

@@ -23,7 +23,8 @@ void pack(std::vector<Page>& pages, int page, int offset, T value) {
 template <class T>
 T unpack(const std::vector<Page>& pages, int page, int offset) {
   std::uint8_t raw[sizeof(T)];
-  for (std::size_t i = 0; i < sizeof(T); ++i) raw[i] = pages[static_cast<std::size_t>(page)][static_cast<std::size_t>(offset) + i];
+  for (std::size_t i = 0; i < sizeof(T); ++i)
+    raw[i] = pages[static_cast<std::size_t>(page)][static_cast<std::size_t>(offset) + i];
   T v;
   std::memcpy(&v, raw, sizeof(T));
   return v;
@@ -110,7 +111,8 @@ Fields Unit::fields() const {
   for (int i = 0; i < 4; ++i) f.laser_power[static_cast<std::size_t>(i)] = unpack<float>(pages, 3, 12 + i * 4);
   f.max_laser_power_mW = unpack<float>(pages, 3, 28);
   f.min_laser_power_mW = unpack<float>(pages, 3, 32);
-  f.excitation_nm = f.format >= 4 ? unpack<float>(pages, 3, 36) : static_cast<float>(unpack<std::uint16_t>(pages, 0, 39));
+  f.excitation_nm =
+      f.format >= 4 ? unpack<float>(pages, 3, 36) : static_cast<float>(unpack<std::uint16_t>(pages, 0, 39));
   if (f.format >= 5) {
     f.min_integration_time_ms = unpack<std::uint32_t>(pages, 3, 40);
     f.max_integration_time_ms = unpack<std::uint32_t>(pages, 3, 44);
@@ -167,7 +169,8 @@ std::vector<std::uint8_t> dump(const Unit& unit) {
 
 Result<Unit> unit_from_dump(std::span<const std::uint8_t> bytes, std::uint16_t product_id, std::string_view source) {
   if (bytes.size() != 8 * k_page_bytes && bytes.size() != 9 * k_page_bytes)
-    return fail(Errc::parse_error, std::string(source) + ": a Wasatch EEPROM dump is 512 bytes (pages 0-7) or 576 (pages 0-8), not " +
+    return fail(Errc::parse_error, std::string(source) +
+                                       ": a Wasatch EEPROM dump is 512 bytes (pages 0-7) or 576 (pages 0-8), not " +
                                        std::to_string(bytes.size()));
   Unit u;
   u.product_id = product_id;
@@ -176,7 +179,8 @@ Result<Unit> unit_from_dump(std::span<const std::uint8_t> bytes, std::uint16_t p
     std::copy_n(bytes.begin() + static_cast<std::ptrdiff_t>(i * k_page_bytes), k_page_bytes, u.pages[i].begin());
   const Fields f = u.fields();
   if (f.active_pixels_horizontal == 0 || f.active_pixels_horizontal > 8192)
-    return fail(Errc::parse_error, std::string(source) + ": page 2 bytes 16-17: " + std::to_string(f.active_pixels_horizontal) +
+    return fail(Errc::parse_error, std::string(source) +
+                                       ": page 2 bytes 16-17: " + std::to_string(f.active_pixels_horizontal) +
                                        " active pixels is not a Wasatch detector");
   return u;
 }

@@ -19,7 +19,9 @@ std::string hex2(std::uint8_t v) {
   return {d[v >> 4], d[v & 0xF]};
 }
 
-std::string hex4(std::uint16_t v) { return hex2(static_cast<std::uint8_t>(v >> 8)) + hex2(static_cast<std::uint8_t>(v & 0xFF)); }
+std::string hex4(std::uint16_t v) {
+  return hex2(static_cast<std::uint8_t>(v >> 8)) + hex2(static_cast<std::uint8_t>(v & 0xFF));
+}
 
 std::optional<unsigned> parse_hex(std::string_view t, unsigned max) {
   unsigned v = 0;
@@ -38,7 +40,8 @@ std::optional<UsbErrc> usb_errc(std::string_view s) {
   return std::nullopt;
 }
 std::optional<HidErrc> hid_errc(std::string_view s) {
-  for (auto c : {HidErrc::timeout, HidErrc::no_device, HidErrc::io, HidErrc::access, HidErrc::not_found, HidErrc::invalid})
+  for (auto c :
+       {HidErrc::timeout, HidErrc::no_device, HidErrc::io, HidErrc::access, HidErrc::not_found, HidErrc::invalid})
     if (to_string(c) == s) return c;
   return std::nullopt;
 }
@@ -119,12 +122,14 @@ Result<TraceBytes> parse_trace_bytes(std::string_view text) {
         b.known.insert(b.known.end(), n, false);
       } else {
         auto v = parse_hex(byte, 0xFF);
-        if (!v || byte.size() != 2) return fail(Errc::parse_error, "'" + std::string(chunk) + "': not a byte to repeat");
+        if (!v || byte.size() != 2)
+          return fail(Errc::parse_error, "'" + std::string(chunk) + "': not a byte to repeat");
         b.bytes.insert(b.bytes.end(), n, static_cast<std::uint8_t>(*v));
         b.known.insert(b.known.end(), n, true);
       }
     } else {
-      if (chunk.size() % 2 != 0) return fail(Errc::parse_error, "'" + std::string(chunk) + "': an odd number of hex digits");
+      if (chunk.size() % 2 != 0)
+        return fail(Errc::parse_error, "'" + std::string(chunk) + "': an odd number of hex digits");
       for (std::size_t i = 0; i < chunk.size(); i += 2) {
         const auto pair = chunk.substr(i, 2);
         if (pair == "..") {
@@ -149,7 +154,8 @@ std::string format_trace_record(const TraceRecord& r) {
   std::snprintf(t, sizeof t, "%.1f", r.t_us);
   std::string line = std::string(t) + " " + std::string(to_string(r.kind));
   if (is_control(r.kind))
-    line += " " + hex2(r.setup.request_type) + " " + hex2(r.setup.request) + " " + hex4(r.setup.value) + " " + hex4(r.setup.index);
+    line += " " + hex2(r.setup.request_type) + " " + hex2(r.setup.request) + " " + hex4(r.setup.value) + " " +
+            hex4(r.setup.index);
   if (is_bulk(r.kind)) line += " " + hex2(r.endpoint);
   line += " len=" + std::to_string(r.length) + " data=" + format_trace_bytes(r.data) + " " + r.status;
   return line;
@@ -180,15 +186,17 @@ Result<std::vector<TraceRecord>> parse_trace(std::string_view text, std::string_
     if (++i >= w.size()) return bad("no transfer kind");
     const std::string& kind = w[i++];
     bool known = false;
-    for (auto k : {TraceKind::ctrl_out, TraceKind::ctrl_in, TraceKind::bulk_out, TraceKind::bulk_in, TraceKind::hid_write,
-                   TraceKind::hid_read})
+    for (auto k : {TraceKind::ctrl_out, TraceKind::ctrl_in, TraceKind::bulk_out, TraceKind::bulk_in,
+                   TraceKind::hid_write, TraceKind::hid_read})
       if (to_string(k) == kind) {
         r.kind = k;
         known = true;
       }
-    if (!known) return bad("'" + kind + "' is not a transfer kind (ctrl_out, ctrl_in, bulk_out, bulk_in, hid_write, hid_read)");
+    if (!known)
+      return bad("'" + kind + "' is not a transfer kind (ctrl_out, ctrl_in, bulk_out, bulk_in, hid_write, hid_read)");
     const std::size_t fields = is_control(r.kind) ? 4 : is_bulk(r.kind) ? 1 : 0;
-    if (w.size() != i + fields + 3) return bad("expected " + std::to_string(fields) + " fields, len=, data= and a status");
+    if (w.size() != i + fields + 3)
+      return bad("expected " + std::to_string(fields) + " fields, len=, data= and a status");
     if (is_control(r.kind)) {
       auto rt = parse_hex(w[i], 0xFF), rq = parse_hex(w[i + 1], 0xFF), v = parse_hex(w[i + 2], 0xFFFF),
            ix = parse_hex(w[i + 3], 0xFFFF);
@@ -210,7 +218,8 @@ Result<std::vector<TraceRecord>> parse_trace(std::string_view text, std::string_
     if (!data) return bad(data.error().message);
     r.data = std::move(*data);
     r.status = w[i + 1];
-    if (r.status != "ok" && !usb_errc(r.status) && !hid_errc(r.status)) return bad("'" + r.status + "' is not a status");
+    if (r.status != "ok" && !usb_errc(r.status) && !hid_errc(r.status))
+      return bad("'" + r.status + "' is not a status");
     out.push_back(std::move(r));
   }
   return out;
@@ -322,7 +331,8 @@ class TracingHidTransport final : public HidTransport {
 
 }  // namespace
 
-std::unique_ptr<UsbTransport> make_tracing_transport(std::unique_ptr<UsbTransport> inner, std::shared_ptr<TraceSink> sink) {
+std::unique_ptr<UsbTransport> make_tracing_transport(std::unique_ptr<UsbTransport> inner,
+                                                     std::shared_ptr<TraceSink> sink) {
   return std::make_unique<TracingTransport>(std::move(inner), std::move(sink));
 }
 
@@ -334,7 +344,8 @@ UsbOpener tracing_opener(UsbOpener inner, std::shared_ptr<TraceSink> sink) {
   };
 }
 
-std::unique_ptr<HidTransport> make_tracing_hid_transport(std::unique_ptr<HidTransport> inner, std::shared_ptr<TraceSink> sink) {
+std::unique_ptr<HidTransport> make_tracing_hid_transport(std::unique_ptr<HidTransport> inner,
+                                                         std::shared_ptr<TraceSink> sink) {
   return std::make_unique<TracingHidTransport>(std::move(inner), std::move(sink));
 }
 
@@ -370,7 +381,9 @@ Result<const TraceRecord*> ReplayState::next(TraceKind kind, const ControlSetup*
   };
   if (mismatch_) return fail(Errc::device, *mismatch_);
   std::string got = std::string(to_string(kind));
-  if (setup) got += " " + hex2(setup->request_type) + " " + hex2(setup->request) + " " + hex4(setup->value) + " " + hex4(setup->index);
+  if (setup)
+    got += " " + hex2(setup->request_type) + " " + hex2(setup->request) + " " + hex4(setup->value) + " " +
+           hex4(setup->index);
   if (kind == TraceKind::bulk_out || kind == TraceKind::bulk_in) got += " " + hex2(endpoint);
   if (at_ >= records_.size()) return differ(source_ + ": the trace has ended, the driver sent " + got);
   const TraceRecord& r = records_[at_];
@@ -382,10 +395,12 @@ Result<const TraceRecord*> ReplayState::next(TraceKind kind, const ControlSetup*
   if ((kind == TraceKind::bulk_out || kind == TraceKind::bulk_in) && r.endpoint != endpoint)
     return differ(where + "expected endpoint " + hex2(r.endpoint) + ", the driver used " + hex2(endpoint));
   if (kind == TraceKind::ctrl_in && r.length != length)
-    return differ(where + "expected wLength " + std::to_string(r.length) + ", the driver asked for " + std::to_string(length));
-  if ((kind == TraceKind::ctrl_out || kind == TraceKind::bulk_out || kind == TraceKind::hid_write) && !r.data.matches(out))
-    return differ(where + "the driver sent data=" + format_trace_bytes(TraceBytes::exact(out)) + ", the trace has data=" +
-                  format_trace_bytes(r.data));
+    return differ(where + "expected wLength " + std::to_string(r.length) + ", the driver asked for " +
+                  std::to_string(length));
+  if ((kind == TraceKind::ctrl_out || kind == TraceKind::bulk_out || kind == TraceKind::hid_write) &&
+      !r.data.matches(out))
+    return differ(where + "the driver sent data=" + format_trace_bytes(TraceBytes::exact(out)) +
+                  ", the trace has data=" + format_trace_bytes(r.data));
   ++at_;
   return &r;
 }
@@ -394,7 +409,8 @@ namespace {
 
 class ReplayTransport final : public UsbTransport {
  public:
-  ReplayTransport(std::shared_ptr<ReplayState> s, UsbDeviceDescription d) : state_(std::move(s)), description_(std::move(d)) {}
+  ReplayTransport(std::shared_ptr<ReplayState> s, UsbDeviceDescription d)
+      : state_(std::move(s)), description_(std::move(d)) {}
   UsbResult<std::size_t> control_out(const ControlSetup& s, std::span<const std::uint8_t> data, UsbTimeout) override {
     auto r = state_->next(TraceKind::ctrl_out, &s, 0, data.size(), data);
     if (!r) return usb_fail(UsbErrc::invalid, r.error().message);
@@ -424,7 +440,8 @@ class ReplayTransport final : public UsbTransport {
   }
   static UsbResult<std::size_t> copy(const TraceRecord& r, std::span<std::uint8_t> buf) {
     if (r.status != "ok") return usb_fail(usb_errc(r.status).value_or(UsbErrc::io), "replayed " + r.status);
-    if (r.data.bytes.size() > buf.size()) return usb_fail(UsbErrc::overflow, "replayed reply is larger than the buffer");
+    if (r.data.bytes.size() > buf.size())
+      return usb_fail(UsbErrc::overflow, "replayed reply is larger than the buffer");
     std::copy(r.data.bytes.begin(), r.data.bytes.end(), buf.begin());
     return r.data.bytes.size();
   }
@@ -434,7 +451,8 @@ class ReplayTransport final : public UsbTransport {
 
 class ReplayHidTransport final : public HidTransport {
  public:
-  ReplayHidTransport(std::shared_ptr<ReplayState> s, HidDeviceInfo d) : state_(std::move(s)), description_(std::move(d)) {}
+  ReplayHidTransport(std::shared_ptr<ReplayState> s, HidDeviceInfo d)
+      : state_(std::move(s)), description_(std::move(d)) {}
   HidResult<std::size_t> write(std::span<const std::uint8_t> data) override {
     auto r = state_->next(TraceKind::hid_write, nullptr, 0, data.size(), data);
     if (!r) return hid_fail(HidErrc::invalid, r.error().message);
@@ -459,14 +477,16 @@ class ReplayHidTransport final : public HidTransport {
 
 }  // namespace
 
-std::unique_ptr<UsbTransport> make_replay_transport(std::shared_ptr<ReplayState> state, UsbDeviceDescription description) {
+std::unique_ptr<UsbTransport> make_replay_transport(std::shared_ptr<ReplayState> state,
+                                                    UsbDeviceDescription description) {
   return std::make_unique<ReplayTransport>(std::move(state), std::move(description));
 }
 
 UsbOpener replay_opener(std::shared_ptr<ReplayState> state, UsbDeviceDescription description) {
-  return [state = std::move(state), description = std::move(description)]() -> UsbResult<std::unique_ptr<UsbTransport>> {
-    return make_replay_transport(state, description);
-  };
+  return
+      [state = std::move(state), description = std::move(description)]() -> UsbResult<std::unique_ptr<UsbTransport>> {
+        return make_replay_transport(state, description);
+      };
 }
 
 std::unique_ptr<HidTransport> make_replay_hid_transport(std::shared_ptr<ReplayState> state, HidDeviceInfo description) {
@@ -474,9 +494,10 @@ std::unique_ptr<HidTransport> make_replay_hid_transport(std::shared_ptr<ReplaySt
 }
 
 HidOpener replay_hid_opener(std::shared_ptr<ReplayState> state, HidDeviceInfo description) {
-  return [state = std::move(state), description = std::move(description)]() -> HidResult<std::unique_ptr<HidTransport>> {
-    return make_replay_hid_transport(state, description);
-  };
+  return
+      [state = std::move(state), description = std::move(description)]() -> HidResult<std::unique_ptr<HidTransport>> {
+        return make_replay_hid_transport(state, description);
+      };
 }
 
 }  // namespace ramanbench::instruments

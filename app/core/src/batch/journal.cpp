@@ -60,7 +60,8 @@ SummaryRow row_of(const json& j) {
   r.peak_position = optional_of(j, "peak_position");
   r.peak_height = optional_of(j, "peak_height");
   r.peak_snr = optional_of(j, "peak_snr");
-  if (j.contains("baseline_converged") && j["baseline_converged"].is_boolean()) r.baseline_converged = j["baseline_converged"].get<bool>();
+  if (j.contains("baseline_converged") && j["baseline_converged"].is_boolean())
+    r.baseline_converged = j["baseline_converged"].get<bool>();
   r.spectrometer = j.value("spectrometer", std::string());
   r.timestamp_utc = j.value("timestamp_utc", std::string());
   return r;
@@ -126,33 +127,34 @@ Result<std::unique_ptr<Journal>> Journal::create(const std::filesystem::path& pa
   // which link(2) gives the journal's name only if that name is free (a kill between creating
   // the file and writing its header would leave an empty journal that neither a new run nor
   // --resume could take). The temporary is named as every writer's (.NAME.tmp-PID-RANDOM).
-  const json h{{"type", "header"},
-               {"version", 1},
-               {"plan", plan_name},
-               {"plan_hash", fmt::format("{:016x}", plan_hash)},
-               {"total", total_steps},
-               {"created_utc", spectra::utc_now_iso8601()}};
+  const json h{{"type", "header"},     {"version", 1},
+               {"plan", plan_name},    {"plan_hash", fmt::format("{:016x}", plan_hash)},
+               {"total", total_steps}, {"created_utc", spectra::utc_now_iso8601()}};
   const std::string line = h.dump() + "\n";
   const std::filesystem::path tmp = ramanbench::temp_path_for(path);
   const int tfd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (tfd < 0) return fail(Errc::io_error, fmt::format("{}: cannot create the journal: {}", path.string(), errno_text()));
+  if (tfd < 0)
+    return fail(Errc::io_error, fmt::format("{}: cannot create the journal: {}", path.string(), errno_text()));
   const bool written = ::write(tfd, line.data(), line.size()) == static_cast<ssize_t>(line.size()) && ::fsync(tfd) == 0;
   const int write_errno = errno;
   ::close(tfd);
   if (!written) {
     ::unlink(tmp.c_str());
-    return fail(Errc::io_error, fmt::format("{}: cannot write the journal: {}", path.string(), std::strerror(write_errno)));
+    return fail(Errc::io_error,
+                fmt::format("{}: cannot write the journal: {}", path.string(), std::strerror(write_errno)));
   }
   const bool linked = ::link(tmp.c_str(), path.c_str()) == 0;
   const int link_errno = errno;
   ::unlink(tmp.c_str());
   if (!linked)
-    return fail(Errc::io_error, fmt::format("{}: cannot create the journal: {}", path.string(), std::strerror(link_errno)));
+    return fail(Errc::io_error,
+                fmt::format("{}: cannot create the journal: {}", path.string(), std::strerror(link_errno)));
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd < 0) return fail(Errc::io_error, fmt::format("{}: cannot open the journal: {}", path.string(), errno_text()));
   std::unique_ptr<Journal> j(new Journal(fd, path));
   // The journal's directory entry must survive a crash too.
-  const int dir = ::open(path.parent_path().empty() ? "." : path.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const int dir =
+      ::open(path.parent_path().empty() ? "." : path.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir >= 0) {
     ::fsync(dir);
     ::close(dir);

@@ -35,8 +35,9 @@ PlanLocation location(const ConfigTable& t, std::string_view key, const std::str
 template <class T>
 Result<T> in_range(const ConfigTable& t, std::string_view key, T value, T lo, T hi, std::string_view unit) {
   if (value < lo || value > hi)
-    return tl::unexpected(unit.empty() ? t.error_at(key, fmt::format("{} out of range {} ... {}", value, lo, hi))
-                                       : t.error_at(key, fmt::format("{} {} out of range {} ... {} {}", value, unit, lo, hi, unit)));
+    return tl::unexpected(
+        unit.empty() ? t.error_at(key, fmt::format("{} out of range {} ... {}", value, lo, hi))
+                     : t.error_at(key, fmt::format("{} {} out of range {} ... {} {}", value, unit, lo, hi, unit)));
   return value;
 }
 
@@ -64,9 +65,12 @@ Result<std::chrono::milliseconds> ms_in(const ConfigTable& t, std::string_view k
 
 bool safe_name(std::string_view s) {
   if (s.empty() || s.size() > 64) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_' || c == '.';
-  }) && s.front() != '.';
+  return std::all_of(s.begin(), s.end(),
+                     [](char c) {
+                       return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+                              c == '_' || c == '.';
+                     }) &&
+         s.front() != '.';
 }
 
 Result<CalibrationInput> read_calibration(const ConfigTable& t, const fs::path& base_dir) {
@@ -78,17 +82,21 @@ Result<CalibrationInput> read_calibration(const ConfigTable& t, const fs::path& 
   auto r = calibration::read_result(c.result);
   if (!r) return tl::unexpected(t.error_at("result", r.error().message));
   if (!r->lambda_opt_nm)
-    return tl::unexpected(t.error_at("result", fmt::format("{}: no lambda_opt_nm.value (not a calibration result)", c.result.string())));
+    return tl::unexpected(
+        t.error_at("result", fmt::format("{}: no lambda_opt_nm.value (not a calibration result)", c.result.string())));
   if (!r->converged)
     return tl::unexpected(t.error_at(
         "result", fmt::format("{}: the calibration did not converge ({}): no usable lambda_opt", c.result.string(),
-                              !r->reason.empty() ? r->reason : !r->status.empty() ? r->status : std::string("unknown"))));
+                              !r->reason.empty()   ? r->reason
+                              : !r->status.empty() ? r->status
+                                                   : std::string("unknown"))));
   c.lambda_opt_nm = r->lambda_opt_nm->value;
   c.lambda_opt_sigma_nm = r->lambda_opt_nm->sigma;
   c.plausible = r->lambda_plausible;
   c.plausibility_reason = r->lambda_plausible_reason;
   if (!(c.lambda_opt_nm > 100 && c.lambda_opt_nm < 5000))
-    return tl::unexpected(t.error_at("result", fmt::format("{}: lambda_opt {} nm is not a laser wavelength", c.result.string(), c.lambda_opt_nm)));
+    return tl::unexpected(t.error_at(
+        "result", fmt::format("{}: lambda_opt {} nm is not a laser wavelength", c.result.string(), c.lambda_opt_nm)));
   return c;
 }
 
@@ -112,7 +120,8 @@ Result<std::vector<Excitation>> read_excitations(const ConfigTable& s, const tom
     if (e->source().begin.line > 0) x.where.line = static_cast<int>(e->source().begin.line);
     if (const auto* str = e->as_string()) {
       if (str->get() != "calibrated")
-        return tl::unexpected(s.error_at("excitation_nm", fmt::format("element {} is \"{}\": a wavelength in nm or \"calibrated\"", i, str->get())));
+        return tl::unexpected(s.error_at(
+            "excitation_nm", fmt::format("element {} is \"{}\": a wavelength in nm or \"calibrated\"", i, str->get())));
       if (!cal)
         return tl::unexpected(s.error_at("excitation_nm", "\"calibrated\" needs [calibration] result = \"R.json\""));
       x.calibrated = true;
@@ -120,10 +129,12 @@ Result<std::vector<Excitation>> read_excitations(const ConfigTable& s, const tom
       x.lambda_sigma_nm = cal->lambda_opt_sigma_nm;
     } else if (const auto f = e->value<double>()) {
       if (!(*f >= 200 && *f <= 2000))
-        return tl::unexpected(s.error_at("excitation_nm", fmt::format("element {}: {} nm out of range 200 ... 2000 nm", i, *f)));
+        return tl::unexpected(
+            s.error_at("excitation_nm", fmt::format("element {}: {} nm out of range 200 ... 2000 nm", i, *f)));
       x.requested_nm = *f;
     } else {
-      return tl::unexpected(s.error_at("excitation_nm", fmt::format("element {} must be a number (nm) or \"calibrated\"", i)));
+      return tl::unexpected(
+          s.error_at("excitation_nm", fmt::format("element {} must be a number (nm) or \"calibrated\"", i)));
     }
     x.wavelength_nm = x.requested_nm;
     for (const auto& prev : out)
@@ -142,13 +153,19 @@ Result<OutputSettings> read_output(const ConfigTable& t) {
   if (*formats) {
     o.csv = o.jcamp = o.json = o.png = false;
     for (const auto& f : **formats) {
-      if (f == "csv") o.csv = true;
-      else if (f == "jdx" || f == "jcamp") o.jcamp = true;
-      else if (f == "json") o.json = true;
-      else if (f == "png") o.png = true;
-      else return tl::unexpected(t.error_at("formats", fmt::format("unknown format '{}' (csv, jdx, json, png)", f)));
+      if (f == "csv")
+        o.csv = true;
+      else if (f == "jdx" || f == "jcamp")
+        o.jcamp = true;
+      else if (f == "json")
+        o.json = true;
+      else if (f == "png")
+        o.png = true;
+      else
+        return tl::unexpected(t.error_at("formats", fmt::format("unknown format '{}' (csv, jdx, json, png)", f)));
     }
-    if (!o.csv && !o.jcamp && !o.json) return tl::unexpected(t.error_at("formats", "needs at least one of csv, jdx, json"));
+    if (!o.csv && !o.jcamp && !o.json)
+      return tl::unexpected(t.error_at("formats", "needs at least one of csv, jdx, json"));
   }
   auto process = t.boolean_or("process", true);
   if (!process) return tl::unexpected(process.error());
@@ -178,12 +195,12 @@ Result<AcquisitionSettings> read_acquisition(const ConfigTable& t) {
   auto smp = ms_in(t, "sample_delay_ms", 0, 86400000);
   auto edark = t.boolean_or("electric_dark", false);
   auto nl = t.boolean_or("nonlinearity", false);
-  for (const Error* e : {integration ? nullptr : &integration.error(), acc ? nullptr : &acc.error(),
-                         darks ? nullptr : &darks.error(), throwaway ? nullptr : &throwaway.error(),
-                         warmup ? nullptr : &warmup.error(), settle ? nullptr : &settle.error(),
-                         wl_tol ? nullptr : &wl_tol.error(), p_tol ? nullptr : &p_tol.error(),
-                         rep ? nullptr : &rep.error(), smp ? nullptr : &smp.error(), edark ? nullptr : &edark.error(),
-                         nl ? nullptr : &nl.error()})
+  for (const Error* e :
+       {integration ? nullptr : &integration.error(), acc ? nullptr : &acc.error(), darks ? nullptr : &darks.error(),
+        throwaway ? nullptr : &throwaway.error(), warmup ? nullptr : &warmup.error(),
+        settle ? nullptr : &settle.error(), wl_tol ? nullptr : &wl_tol.error(), p_tol ? nullptr : &p_tol.error(),
+        rep ? nullptr : &rep.error(), smp ? nullptr : &smp.error(), edark ? nullptr : &edark.error(),
+        nl ? nullptr : &nl.error()})
     if (e) return tl::unexpected(*e);
   a.integration_ms = *integration;
   a.accumulations = *acc;
@@ -207,7 +224,8 @@ Result<std::vector<SpectrometerChoice>> read_spectrometer_ranges(const ConfigTab
   auto ranges = t.table_array("spectrometers");
   if (!ranges) return tl::unexpected(ranges.error());
   for (const auto& r : *ranges) {
-    if (auto ok = r.allow_only({"uri", "min_excitation_nm", "max_excitation_nm"}); !ok) return tl::unexpected(ok.error());
+    if (auto ok = r.allow_only({"uri", "min_excitation_nm", "max_excitation_nm"}); !ok)
+      return tl::unexpected(ok.error());
     SpectrometerChoice c;
     auto uri = r.required_string("uri");
     auto lo = number_in(r, "min_excitation_nm", 0, 0, 5000, "nm");
@@ -215,7 +233,9 @@ Result<std::vector<SpectrometerChoice>> read_spectrometer_ranges(const ConfigTab
     if (!uri) return tl::unexpected(uri.error());
     if (!lo) return tl::unexpected(lo.error());
     if (!hi) return tl::unexpected(hi.error());
-    if (*hi < *lo) return tl::unexpected(r.error_at("max_excitation_nm", fmt::format("{} nm is below min_excitation_nm {} nm", *hi, *lo)));
+    if (*hi < *lo)
+      return tl::unexpected(
+          r.error_at("max_excitation_nm", fmt::format("{} nm is below min_excitation_nm {} nm", *hi, *lo)));
     c.uri = *uri;
     c.min_excitation_nm = *lo;
     c.max_excitation_nm = *hi;
@@ -226,7 +246,8 @@ Result<std::vector<SpectrometerChoice>> read_spectrometer_ranges(const ConfigTab
 }
 
 Result<Instruments> read_instruments(const ConfigTable& t, const std::string& file) {
-  if (auto ok = t.allow_only({"laser", "spectrometer", "spectrometers", "power_meter"}); !ok) return tl::unexpected(ok.error());
+  if (auto ok = t.allow_only({"laser", "spectrometer", "spectrometers", "power_meter"}); !ok)
+    return tl::unexpected(ok.error());
   Instruments in;
   auto laser = t.required_string("laser");
   if (!laser) return tl::unexpected(laser.error());
@@ -290,7 +311,9 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
     return fail(Errc::parse_error, fmt::format("{}: {}", source_name, e.description()));
   }
   const ConfigTable root = (*doc)->root();
-  if (auto ok = root.allow_only({"plan", "instruments", "acquisition", "calibration", "sample", "processing", "output"}); !ok)
+  if (auto ok =
+          root.allow_only({"plan", "instruments", "acquisition", "calibration", "sample", "processing", "output"});
+      !ok)
     return tl::unexpected(ok.error());
   Plan plan;
   plan.source = source_name;
@@ -307,7 +330,8 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
 
   auto inst = root.table("instruments");
   if (!inst) return tl::unexpected(inst.error());
-  if (!*inst) return tl::unexpected(root.error_at("instruments", "is required ([instruments] laser = URI, spectrometer = URI)"));
+  if (!*inst)
+    return tl::unexpected(root.error_at("instruments", "is required ([instruments] laser = URI, spectrometer = URI)"));
   auto instruments = read_instruments(**inst, source_name);
   if (!instruments) return tl::unexpected(instruments.error());
   plan.instruments = std::move(*instruments);
@@ -354,8 +378,9 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
   std::size_t total = 0;
   for (std::size_t i = 0; i < samples->size(); ++i) {
     const auto& t = (*samples)[i];
-    if (auto ok = t.allow_only({"name", "spectrometer", "spectrometers", "excitation_nm", "power_mw", "target_power_at_sample_mw",
-                                "repeats", "integration_ms", "accumulations", "series_frames", "series_format"});
+    if (auto ok = t.allow_only({"name", "spectrometer", "spectrometers", "excitation_nm", "power_mw",
+                                "target_power_at_sample_mw", "repeats", "integration_ms", "accumulations",
+                                "series_frames", "series_format"});
         !ok)
       return tl::unexpected(ok.error());
     Sample s;
@@ -363,9 +388,11 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
     auto name = t.required_string("name");
     if (!name) return tl::unexpected(name.error());
     if (!safe_name(*name))
-      return tl::unexpected(t.error_at("name", fmt::format("'{}': use letters, digits, '-', '_' and '.' (it names files)", *name)));
+      return tl::unexpected(
+          t.error_at("name", fmt::format("'{}': use letters, digits, '-', '_' and '.' (it names files)", *name)));
     for (const auto& prev : plan.samples)
-      if (prev.name == *name) return tl::unexpected(t.error_at("name", fmt::format("sample '{}' is defined twice", *name)));
+      if (prev.name == *name)
+        return tl::unexpected(t.error_at("name", fmt::format("sample '{}' is defined twice", *name)));
     s.name = *name;
     auto spectro = t.string_or("spectrometer", "");
     if (!spectro) return tl::unexpected(spectro.error());
@@ -389,8 +416,8 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
     std::vector<double> powers;
     if (const auto* arr = power_node->as_array()) {
       if (arr->size() != s.excitations.size())
-        return tl::unexpected(t.error_at("power_mw", fmt::format("has {} values for {} excitation wavelengths", arr->size(),
-                                                                 s.excitations.size())));
+        return tl::unexpected(t.error_at(
+            "power_mw", fmt::format("has {} values for {} excitation wavelengths", arr->size(), s.excitations.size())));
       for (std::size_t k = 0; k < arr->size(); ++k) {
         const auto v = (*arr)[k].value<double>();
         if (!v) return tl::unexpected(t.error_at("power_mw", fmt::format("element {} must be a number (mW)", k)));
@@ -411,7 +438,8 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
     auto target = t.number("target_power_at_sample_mw");
     if (!target) return tl::unexpected(target.error());
     if (*target && !(**target > 0 && **target <= 10000))
-      return tl::unexpected(t.error_at("target_power_at_sample_mw", fmt::format("{} mW out of range (0, 10000] mW", **target)));
+      return tl::unexpected(
+          t.error_at("target_power_at_sample_mw", fmt::format("{} mW out of range (0, 10000] mW", **target)));
     s.target_power_at_sample_mw = *target;
     auto repeats = int_in(t, "repeats", 1, 1, 1000000);
     if (!repeats) return tl::unexpected(repeats.error());
@@ -443,7 +471,8 @@ Result<Plan> load_plan_text(std::string_view text, std::string source_name, cons
     total += s.excitations.size() * static_cast<std::size_t>(s.repeats);
     plan.samples.push_back(std::move(s));
   }
-  if (total > 10000000) return tl::unexpected(root.error_at("sample", fmt::format("{} spectra planned: more than 10 million", total)));
+  if (total > 10000000)
+    return tl::unexpected(root.error_at("sample", fmt::format("{} spectra planned: more than 10 million", total)));
 
   // The hash covers everything that decides which spectra are taken and how, but not the
   // instrument URIs: a resumed run may find the spectrometer on another port.
@@ -472,23 +501,27 @@ Result<void> check_reachable(Plan& plan, const instruments::LaserIdentity& laser
   for (auto& s : plan.samples) {
     for (auto& e : s.excitations) {
       if (laser.max_power_mw > 0 && e.power_mw > laser.max_power_mw + 1e-9)
-        return at(e.power_where, fmt::format("{} mW above the laser's maximum {} mW ({})", e.power_mw, laser.max_power_mw, laser.model));
+        return at(e.power_where, fmt::format("{} mW above the laser's maximum {} mW ({})", e.power_mw,
+                                             laser.max_power_mw, laser.model));
       const double want = e.requested_nm;
       if (want >= lo - 1e-9 && want <= hi + 1e-9) {
         e.wavelength_nm = want;
         continue;
       }
       if (!e.calibrated)
-        return at(e.where, fmt::format("{} nm is not reachable: the laser ({}) tunes {} ... {} nm", want, laser.model, lo, hi));
+        return at(e.where,
+                  fmt::format("{} nm is not reachable: the laser ({}) tunes {} ... {} nm", want, laser.model, lo, hi));
       e.wavelength_nm = std::clamp(want, lo, hi);
-      e.note = fmt::format("calibrated lambda_opt {:.6f} nm is outside the laser's {} ... {} nm; using the nearest reachable {:.3f} nm",
-                           want, lo, hi, e.wavelength_nm);
+      e.note = fmt::format(
+          "calibrated lambda_opt {:.6f} nm is outside the laser's {} ... {} nm; using the nearest reachable {:.3f} nm",
+          want, lo, hi, e.wavelength_nm);
       plan.warnings.push_back(fmt::format("{}:{}: sample '{}': {}", e.where.file, e.where.line, s.name, e.note));
     }
     for (std::size_t i = 0; i < s.excitations.size(); ++i)
       for (std::size_t j = 0; j < i; ++j)
         if (std::abs(s.excitations[i].wavelength_nm - s.excitations[j].wavelength_nm) < 1e-6)
-          return at(s.excitations[i].where, fmt::format("sample '{}': two excitations end up at {:.3f} nm", s.name, s.excitations[i].wavelength_nm));
+          return at(s.excitations[i].where, fmt::format("sample '{}': two excitations end up at {:.3f} nm", s.name,
+                                                        s.excitations[i].wavelength_nm));
   }
   return {};
 }

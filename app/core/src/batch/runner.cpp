@@ -68,7 +68,8 @@ class LaserControl {
       const auto s = worker_.snapshot();
       if (s->polls > first_poll && pred(*s)) return {};
       if (stop_.stop_requested()) return fail(Errc::cancelled, "stopped by request");
-      if (Clock::now() >= deadline) return fail(Errc::timeout, fmt::format("laser did not {} within {} ms", what, timeout.count()));
+      if (Clock::now() >= deadline)
+        return fail(Errc::timeout, fmt::format("laser did not {} within {} ms", what, timeout.count()));
       std::this_thread::sleep_for(200us);
     }
   }
@@ -141,7 +142,9 @@ struct Runner {
     instruments::PowerMeterOpenOptions po;
     po.laser = illumination();
     auto m = instruments::open_power_meter(plan.instruments.power_meter_uri, po);
-    if (!m) return fail(m.error().code, fmt::format("power meter '{}': {}", plan.instruments.power_meter_uri, m.error().message));
+    if (!m)
+      return fail(m.error().code,
+                  fmt::format("power meter '{}': {}", plan.instruments.power_meter_uri, m.error().message));
     meter = std::move(*m);
     power_reader = instruments::power_at_sample_reader(meter);
     return {};
@@ -224,8 +227,9 @@ struct Runner {
     const auto jpath = opt.out_dir / "journal.jsonl";
     if (!opt.resume) {
       if (fs::exists(jpath, ec))
-        return fail(Errc::invalid_argument, fmt::format("{}: already holds a run (journal.jsonl); use --resume or another --out",
-                                                        opt.out_dir.string()));
+        return fail(Errc::invalid_argument,
+                    fmt::format("{}: already holds a run (journal.jsonl); use --resume or another --out",
+                                opt.out_dir.string()));
       auto j = Journal::create(jpath, plan.hash, steps.size(), plan.name);
       if (!j) return tl::unexpected(j.error());
       journal = std::move(*j);
@@ -238,9 +242,11 @@ struct Runner {
       return tl::unexpected(st.error());
     }
     if (st->plan_hash != plan.hash || st->total_steps != steps.size())
-      return fail(Errc::invalid_argument,
-                  fmt::format("{}: the journal belongs to another plan (hash {:016x}, {} spectra; this plan {:016x}, {} spectra)",
-                              opt.out_dir.string(), st->plan_hash, st->total_steps, plan.hash, steps.size()));
+      return fail(
+          Errc::invalid_argument,
+          fmt::format(
+              "{}: the journal belongs to another plan (hash {:016x}, {} spectra; this plan {:016x}, {} spectra)",
+              opt.out_dir.string(), st->plan_hash, st->total_steps, plan.hash, steps.size()));
     for (const auto& t : leftover_temp_files(opt.out_dir)) {
       fs::remove(t, ec);
       log(fmt::format("removed the unfinished file {}", t.filename().string()));
@@ -248,7 +254,8 @@ struct Runner {
     for (auto& [i, row] : st->done) {
       if (i >= steps.size() || row.file != steps[i].stem) continue;
       bool complete = !row.files.empty();
-      for (const auto& f : row.files) complete = complete && fs::is_regular_file(opt.out_dir / f, ec) && fs::file_size(opt.out_dir / f, ec) > 0;
+      for (const auto& f : row.files)
+        complete = complete && fs::is_regular_file(opt.out_dir / f, ec) && fs::file_size(opt.out_dir / f, ec) > 0;
       if (complete) {
         done.emplace(i, std::move(row));
       } else {
@@ -291,8 +298,10 @@ struct Runner {
         [&](const LaserSnapshot& s) {
           if (!s.emission_requested || s.status.state == LaserState::fault) return true;  // reported below
           if (s.status.state != LaserState::emitting) return false;
-          const bool wl = !s.status.actual_wavelength_nm || std::abs(*s.status.actual_wavelength_nm - wavelength_nm) <= a.wavelength_tolerance_nm;
-          const bool pw = !s.status.actual_power_mw || std::abs(*s.status.actual_power_mw - power_mw) <= a.power_tolerance_rel * power_mw + 1e-6;
+          const bool wl = !s.status.actual_wavelength_nm ||
+                          std::abs(*s.status.actual_wavelength_nm - wavelength_nm) <= a.wavelength_tolerance_nm;
+          const bool pw = !s.status.actual_power_mw ||
+                          std::abs(*s.status.actual_power_mw - power_mw) <= a.power_tolerance_rel * power_mw + 1e-6;
           return wl && pw;
         },
         a.settle_timeout, fmt::format("settle at {:.3f} nm, {:.2f} mW", wavelength_nm, power_mw));
@@ -321,11 +330,16 @@ struct Runner {
     }
     if (!emitting) {
       (void)laser->command(LaserCommandKind::arm);
-      auto armed = laser->wait_for([](const LaserSnapshot& s) { return s.status.state == LaserState::armed || s.status.state == LaserState::emitting || s.status.state == LaserState::warmup; },
-                                   plan.acquisition.settle_timeout, "arm");
+      auto armed = laser->wait_for(
+          [](const LaserSnapshot& s) {
+            return s.status.state == LaserState::armed || s.status.state == LaserState::emitting ||
+                   s.status.state == LaserState::warmup;
+          },
+          plan.acquisition.settle_timeout, "arm");
       if (!armed) {
         const auto s = laser->snapshot();
-        return fail(armed.error().code, fmt::format("{} (state {}: {})", armed.error().message, to_string(s->status.state), emission_fault(*s)));
+        return fail(armed.error().code, fmt::format("{} (state {}: {})", armed.error().message,
+                                                    to_string(s->status.state), emission_fault(*s)));
       }
       if (auto r = laser->command(LaserCommandKind::enable_emission); !r)
         return fail(r.error().code, fmt::format("emission on: {}", r.error().message));
@@ -353,18 +367,24 @@ struct Runner {
       auto m = power_reader();
       if (!m) return fail(m.error().code, fmt::format("power meter: {}", m.error().message));
       if (std::abs(*m - target) <= opt.regulation_tolerance_rel * target) return {};
-      if (!(*m > 0)) return fail(Errc::device, fmt::format("power meter reads {} mW at a {:.3f} mW set-point: no light at the sample", *m, set_power_mw));
+      if (!(*m > 0))
+        return fail(
+            Errc::device,
+            fmt::format("power meter reads {} mW at a {:.3f} mW set-point: no light at the sample", *m, set_power_mw));
       double next = set_power_mw * target / *m;
       if (max_mw > 0) next = std::min(next, max_mw);
       if (std::abs(next - set_power_mw) < 1e-6)
-        return fail(Errc::device, fmt::format("cannot reach {:.3f} mW at the sample: {:.3f} mW at the laser's maximum {:.1f} mW", target, *m, max_mw));
+        return fail(Errc::device,
+                    fmt::format("cannot reach {:.3f} mW at the sample: {:.3f} mW at the laser's maximum {:.1f} mW",
+                                target, *m, max_mw));
       auto r = set_laser(wavelength_nm, next);
       if (!r) return tl::unexpected(r.error());
     }
     auto m = power_reader();
     if (m && std::abs(*m - target) <= opt.regulation_tolerance_rel * target) return {};
-    return fail(Errc::numerical, fmt::format("power at the sample did not reach {:.3f} mW within {} steps (last {:.3f} mW)",
-                                             target, opt.regulation_max_steps, m ? *m : 0.0));
+    return fail(Errc::numerical,
+                fmt::format("power at the sample did not reach {:.3f} mW within {} steps (last {:.3f} mW)", target,
+                            opt.regulation_max_steps, m ? *m : 0.0));
   }
 
   // ---- spectrometer ----
@@ -378,7 +398,8 @@ struct Runner {
     // One reconnect (an unplug and replug, or a glitch); a second failure ends the run.
     log(fmt::format("spectrometer '{}': {}; reconnecting", uri, f.error().message));
     if (auto r = dev.reconnect(); !r)
-      return fail(Errc::device, fmt::format("spectrometer '{}' lost ({}); reconnect failed: {}", uri, f.error().message, r.error().message));
+      return fail(Errc::device, fmt::format("spectrometer '{}' lost ({}); reconnect failed: {}", uri, f.error().message,
+                                            r.error().message));
     auto again = dev.acquire({plan.acquisition.electric_dark, plan.acquisition.nonlinearity}, opt.stop);
     if (!again) return fail(Errc::device, fmt::format("spectrometer '{}': {}", uri, again.error().message));
     return again;
@@ -387,18 +408,27 @@ struct Runner {
   Result<void> configure(instruments::Spectrometer& dev, double integration_ms, int accumulations) {
     const auto us = std::chrono::microseconds(static_cast<long long>(std::llround(integration_ms * 1000)));
     if (dev.integration() != us)
-      if (auto r = dev.set_integration(us); !r) return fail(r.error().code, fmt::format("integration_ms {}: {}", integration_ms, r.error().message));
+      if (auto r = dev.set_integration(us); !r)
+        return fail(r.error().code, fmt::format("integration_ms {}: {}", integration_ms, r.error().message));
     if (dev.averaging() != accumulations)
-      if (auto r = dev.set_averaging(accumulations); !r) return fail(r.error().code, fmt::format("accumulations {}: {}", accumulations, r.error().message));
+      if (auto r = dev.set_averaging(accumulations); !r)
+        return fail(r.error().code, fmt::format("accumulations {}: {}", accumulations, r.error().message));
     return {};
   }
 
-  Result<const std::vector<double>*> dark_for(instruments::Spectrometer& dev, const std::string& uri, double integration_ms, int accumulations) {
+  Result<const std::vector<double>*> dark_for(instruments::Spectrometer& dev, const std::string& uri,
+                                              double integration_ms, int accumulations) {
     const auto key = fmt::format("{}|{}|{}", uri, integration_ms, accumulations);
     if (auto it = darks.find(key); it != darks.end()) return &it->second;
     // Darks need the laser off; it comes back on (and settles) for the next spectrum.
-    if (auto r = laser_off(); !r) return fail(r.error().code, fmt::format("emission off for darks: {}", r.error().message));
-    if (auto w = laser->wait_for([](const LaserSnapshot& s) { return s.status.state != LaserState::emitting && s.status.state != LaserState::warmup; }, 10s, "stop emitting"); !w)
+    if (auto r = laser_off(); !r)
+      return fail(r.error().code, fmt::format("emission off for darks: {}", r.error().message));
+    if (auto w = laser->wait_for(
+            [](const LaserSnapshot& s) {
+              return s.status.state != LaserState::emitting && s.status.state != LaserState::warmup;
+            },
+            10s, "stop emitting");
+        !w)
       return tl::unexpected(w.error());
     progress(fmt::format("dark frames ({} x {} ms)", plan.acquisition.dark_frames, integration_ms));
     std::vector<double> sum;
@@ -460,8 +490,9 @@ struct Runner {
     // A spectrum is only good if the laser emitted throughout its exposure: it counts once a
     // status read after the exposure ended still shows EMITTING (at most one poll period).
     const auto exposure_end = Clock::now();
-    if (auto w = laser->wait_for([&](const LaserSnapshot& sn) { return sn.status.read_at >= exposure_end || !sn.connected; }, 5s,
-                                 "report its status after the exposure");
+    if (auto w =
+            laser->wait_for([&](const LaserSnapshot& sn) { return sn.status.read_at >= exposure_end || !sn.connected; },
+                            5s, "report its status after the exposure");
         !w)
       return tl::unexpected(w.error());
     if (auto c = check_emitting(); !c) return tl::unexpected(c.error());
@@ -470,7 +501,8 @@ struct Runner {
       return fail(Errc::safety, fmt::format("laser left EMITTING during the exposure ({})", emission_fault(*after)));
 
     if (frame->saturated_pixels > 0)
-      log(fmt::format("warning: {}: {} saturated pixels (lower power_mw or integration_ms)", step.stem, frame->saturated_pixels));
+      log(fmt::format("warning: {}: {} saturated pixels (lower power_mw or integration_ms)", step.stem,
+                      frame->saturated_pixels));
     auto spectrum = instruments::to_spectrum(**dev, *frame, s.name);
     auto& m = spectrum.meta;
     m.title = fmt::format("{} {} {:.2f} nm repeat {}", plan.name, s.name, ex.wavelength_nm, step.repeat);
@@ -546,13 +578,15 @@ struct Runner {
     auto rep = series::run_series(dev, so, opt.stop);
     if (!rep) return fail(rep.error().code, fmt::format("{}: {}", step.stem, rep.error().message));
     if (rep->continued)
-      log(fmt::format("{}: continued {} after its {} complete frames{}", step.stem, name, rep->continued->frames,
-                      rep->continued->rows_cut ? fmt::format(" ({} incomplete rows cut)", rep->continued->rows_cut) : ""));
+      log(fmt::format(
+          "{}: continued {} after its {} complete frames{}", step.stem, name, rep->continued->frames,
+          rep->continued->rows_cut ? fmt::format(" ({} incomplete rows cut)", rep->continued->rows_cut) : ""));
     if (auto c = check_emitting(); !c) return tl::unexpected(c.error());
     if (rep->stats.overflowed())
-      log(fmt::format("warning: {}: series dropped {} of {} frames (ring overflow)", step.stem, rep->stats.frames_dropped,
-                      rep->stats.frames_acquired));
-    log(fmt::format("{}: {} frames in {:.2f} s -> {}", step.stem, rep->stats.frames_written + (rep->continued ? rep->continued->frames : 0),
+      log(fmt::format("warning: {}: series dropped {} of {} frames (ring overflow)", step.stem,
+                      rep->stats.frames_dropped, rep->stats.frames_acquired));
+    log(fmt::format("{}: {} frames in {:.2f} s -> {}", step.stem,
+                    rep->stats.frames_written + (rep->continued ? rep->continued->frames : 0),
                     std::chrono::duration<double>(rep->elapsed).count(), name));
     SummaryRow row;
     row.step = step.index;
@@ -577,11 +611,16 @@ struct Runner {
         for (std::size_t i = 0; i < spectrum.y.size(); ++i) spectrum.y[i] -= (*dark)[i];
         spectrum.meta.processing.push_back(fmt::format("dark subtracted ({} frames)", plan.acquisition.dark_frames));
       }
-      if (o.csv) if (auto w = files.put(step.stem + ".csv", spectra::format_csv(spectrum)); !w) return w;
-      if (o.jcamp) if (auto w = files.put(step.stem + ".jdx", spectra::format_jcamp(spectrum)); !w) return w;
+      if (o.csv)
+        if (auto w = files.put(step.stem + ".csv", spectra::format_csv(spectrum)); !w) return w;
+      if (o.jcamp)
+        if (auto w = files.put(step.stem + ".jdx", spectra::format_jcamp(spectrum)); !w) return w;
       if (o.json) {
         const auto j = spectra::to_json(spectrum, spectra::JsonContent::metadata_only);
-        if (auto w = files.put(step.stem + ".json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n"); !w) return w;
+        if (auto w =
+                files.put(step.stem + ".json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+            !w)
+          return w;
       }
       if (o.png) {
         Chart c;
@@ -611,15 +650,23 @@ struct Runner {
       row.peak_height = best->height;
       row.peak_snr = best->snr;
     }
-    if (o.csv) if (auto w = files.put(step.stem + ".csv", format_processing_csv(r, r.output.x_unit)); !w) return w;
-    if (o.peaks_csv) if (auto w = files.put(step.stem + ".peaks.csv", format_peaks_csv(r)); !w) return w;
-    if (o.jcamp) if (auto w = files.put(step.stem + ".jdx", spectra::format_jcamp(r.output)); !w) return w;
+    if (o.csv)
+      if (auto w = files.put(step.stem + ".csv", format_processing_csv(r, r.output.x_unit)); !w) return w;
+    if (o.peaks_csv)
+      if (auto w = files.put(step.stem + ".peaks.csv", format_peaks_csv(r)); !w) return w;
+    if (o.jcamp)
+      if (auto w = files.put(step.stem + ".jdx", spectra::format_jcamp(r.output)); !w) return w;
     if (o.json) {
       const auto j = processing_json(r, cfg, timed->timings, timed->total_ms);
-      if (auto w = files.put(step.stem + ".json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n"); !w) return w;
+      if (auto w =
+              files.put(step.stem + ".json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+          !w)
+        return w;
     }
     if (o.png) {
-      if (auto w = write_processing_png(opt.out_dir / (step.stem + ".png"), r, r.output.x_unit, spectrum.meta.title); !w) return w;
+      if (auto w = write_processing_png(opt.out_dir / (step.stem + ".png"), r, r.output.x_unit, spectrum.meta.title);
+          !w)
+        return w;
       files.adopt(step.stem + ".png");
     }
     return {};
@@ -663,7 +710,9 @@ struct Runner {
       if (!row) {
         // A stop request may surface as any device's own "cancelled" error: one reason for all.
         const bool stopped = row.error().code == Errc::cancelled || opt.stop.stop_requested();
-        fault = Fault{stopped ? std::string("stopped by request") : fmt::format("{}: {}", step.stem, row.error().message), stopped};
+        fault =
+            Fault{stopped ? std::string("stopped by request") : fmt::format("{}: {}", step.stem, row.error().message),
+                  stopped};
         break;
       }
       if (auto j = journal->record_done(*row); !j) {
@@ -726,7 +775,8 @@ struct Runner {
     const auto line = format_summary_row(row) + "\n";
     const bool ok = std::fwrite(line.data(), 1, line.size(), f) == line.size();
     const bool closed = std::fclose(f) == 0;
-    if (!ok || !closed) return fail(Errc::io_error, fmt::format("{}: append failed: {}", path.string(), std::strerror(errno)));
+    if (!ok || !closed)
+      return fail(Errc::io_error, fmt::format("{}: append failed: {}", path.string(), std::strerror(errno)));
     return {};
   }
 };

@@ -47,7 +47,8 @@ Result<void> StepFiles::put(const std::string& name, std::string_view content) {
 
 Result<void> StepFiles::flush() {
   const int d = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (d < 0) return fail(Errc::io_error, fmt::format("{}: cannot open the folder: {}", dir_.string(), std::strerror(errno)));
+  if (d < 0)
+    return fail(Errc::io_error, fmt::format("{}: cannot open the folder: {}", dir_.string(), std::strerror(errno)));
   const int rc = ::syncfs(d);
   const int err = errno;
   ::close(d);

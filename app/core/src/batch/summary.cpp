@@ -62,11 +62,11 @@ std::string summary_header() {
 }
 
 std::string format_summary_row(const SummaryRow& r) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.step, field(r.sample), format_double(r.excitation_nm),
-                     r.repeat, field(r.file), format_double(r.integration_ms), r.accumulations, format_double(r.power_mw),
-                     opt(r.power_at_sample_mw), opt(r.peak_position), opt(r.peak_height), opt(r.peak_snr),
-                     r.baseline_converged ? (*r.baseline_converged ? "true" : "false") : "", field(r.spectrometer),
-                     r.timestamp_utc);
+  return fmt::format(
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.step, field(r.sample), format_double(r.excitation_nm), r.repeat,
+      field(r.file), format_double(r.integration_ms), r.accumulations, format_double(r.power_mw),
+      opt(r.power_at_sample_mw), opt(r.peak_position), opt(r.peak_height), opt(r.peak_snr),
+      r.baseline_converged ? (*r.baseline_converged ? "true" : "false") : "", field(r.spectrometer), r.timestamp_utc);
 }
 
 std::string format_summary(const std::vector<SummaryRow>& rows) {

@@ -53,8 +53,9 @@ class PlanRunnerService final : public BatchService {
       b.total_steps = static_cast<int>(batch::plan_steps(*plan).size());
       b.done_steps = 0;
       b.results_dir = results_dir(*plan).string();
-      b.validation_message = fmt::format("valid: {} samples, {} spectra{}", plan->samples.size(), b.total_steps,
-                                         plan->warnings.empty() ? "" : fmt::format(" ({} warnings)", plan->warnings.size()));
+      b.validation_message =
+          fmt::format("valid: {} samples, {} spectra{}", plan->samples.size(), b.total_steps,
+                      plan->warnings.empty() ? "" : fmt::format(" ({} warnings)", plan->warnings.size()));
       board_.append_log(st, LogLevel::info, "batch: " + path_ + ": " + b.validation_message);
       for (const auto& w : plan->warnings) board_.append_log(st, LogLevel::warning, "batch: " + w);
     });
@@ -120,8 +121,9 @@ class PlanRunnerService final : public BatchService {
     };
     board_.update([&](StatusSnapshot& st) {
       st.batch.results_dir = o.out_dir.string();
-      board_.append_log(st, LogLevel::info,
-                        fmt::format("batch: {} {} -> {}", o.resume ? "resuming" : "running", plan.source, o.out_dir.string()));
+      board_.append_log(
+          st, LogLevel::info,
+          fmt::format("batch: {} {} -> {}", o.resume ? "resuming" : "running", plan.source, o.out_dir.string()));
     });
     auto report = batch::run_plan(plan, o);
     if (!report) return finish(LogLevel::error, "not started", report.error().message);
@@ -130,8 +132,10 @@ class PlanRunnerService final : public BatchService {
       case batch::RunOutcome::completed:
         return finish(LogLevel::info, fmt::format("done: {} spectra; {}", report->spectra.size(), laser), "");
       case batch::RunOutcome::stopped:
-        return finish(LogLevel::info, fmt::format("stopped after {} of {} spectra (Run resumes); {}",
-                                                  report->spectra.size(), report->planned, laser), "");
+        return finish(LogLevel::info,
+                      fmt::format("stopped after {} of {} spectra (Run resumes); {}", report->spectra.size(),
+                                  report->planned, laser),
+                      "");
       case batch::RunOutcome::failed:
         return finish(LogLevel::error, "failed",
                       fmt::format("{}; {} of {} spectra written (Run resumes); {}", report->reason,

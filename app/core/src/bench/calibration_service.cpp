@@ -104,7 +104,8 @@ void CalibrationService::start(const std::string& trajectory_path, const std::st
     auto traj = cal::read_trajectory_csv(trajectory_path);
     if (!traj) return finish_error(traj.error().message);
     if (cancelled()) return;
-    stage(0.15, fmt::format("SIL: simulating shots ({} s of trajectory)", traj->t_s.empty() ? 0.0 : traj->t_s.back() - traj->t_s.front()));
+    stage(0.15, fmt::format("SIL: simulating shots ({} s of trajectory)",
+                            traj->t_s.empty() ? 0.0 : traj->t_s.back() - traj->t_s.front()));
     auto m = cal::simulate_measurements(*traj, *sc);
     if (!m) return finish_error(m.error().message);
     if (cancelled()) return;
@@ -123,10 +124,12 @@ void CalibrationService::start(const std::string& trajectory_path, const std::st
       c.parameters = std::move(tr);
       c.lambda_opt_nm = rep.lambda_opt_nm.value;
       c.lambda_sigma_nm = rep.lambda_opt_nm.sigma;
-      const bool usable = rep.status == cal::CascadeStatus::converged || rep.status == cal::CascadeStatus::not_converged;
+      const bool usable =
+          rep.status == cal::CascadeStatus::converged || rep.status == cal::CascadeStatus::not_converged;
       c.plausible = rep.plausibility.plausible && usable;
-      c.verdict = c.plausible ? (rep.plausibility.reason.empty() ? "plausible" : rep.plausibility.reason)
-                              : "NOT plausible: " + (rep.plausibility.reason.empty() ? rep.reason : rep.plausibility.reason);
+      c.verdict = c.plausible
+                      ? (rep.plausibility.reason.empty() ? "plausible" : rep.plausibility.reason)
+                      : "NOT plausible: " + (rep.plausibility.reason.empty() ? rep.reason : rep.plausibility.reason);
       if (!rep.reason.empty() && rep.status != cal::CascadeStatus::converged) c.error = rep.reason;
       board_.append_log(st, c.plausible ? LogLevel::info : LogLevel::warning,
                         fmt::format("calibration: lambda_opt = {:.6f} +- {:.2g} nm ({})", rep.lambda_opt_nm.value,

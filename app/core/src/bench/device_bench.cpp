@@ -16,7 +16,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-
 bool is_laser_command(const UiCommand& c) {
   return holds<cmd::Arm>(c) || holds<cmd::Disarm>(c) || holds<cmd::SetPower>(c) || holds<cmd::SetWavelength>(c) ||
          holds<cmd::SetEmission>(c) || holds<cmd::ApplyLambdaOpt>(c);
@@ -99,23 +98,24 @@ LaserControlOptions laser_options(const DeviceBenchOptions& o) {
 }  // namespace
 
 DeviceBench::DeviceBench(DeviceBenchOptions options)
-    : options_(std::move(options)), board_(options_.notify), laser_(board_, laser_options(options_)),
-      meter_(board_, PowerMeterWorkerOptions{
-                         options_.open_power_meter ? options_.open_power_meter : PowerMeterOpener(open_bench_power_meter),
-                         // The simulated sensor measures what the connected laser emits.
-                         [this] { return illumination(); }, 16}),
+    : options_(std::move(options)),
+      board_(options_.notify),
+      laser_(board_, laser_options(options_)),
+      meter_(board_, PowerMeterWorkerOptions{options_.open_power_meter ? options_.open_power_meter
+                                                                       : PowerMeterOpener(open_bench_power_meter),
+                                             // The simulated sensor measures what the connected laser emits.
+                                             [this] { return illumination(); }, 16}),
       spectrometer_(board_,
                     SpectrometerWorkerOptions{
                         options_.open_spectrometer ? options_.open_spectrometer : SpectrometerOpener(open_coupled),
                         // The simulated sample sees exactly what the connected laser emits.
-                        [this] { return illumination(); },
-                        options_.notify,
+                        [this] { return illumination(); }, options_.notify,
                         [this] { return meter_.power_at_sample_mw(options_.power_reading_max_age); },
                         options_.integration_ms, options_.accumulations, options_.processing, 64}),
       calibration_(board_),
-      batch_(make_batch_service(board_, BatchContext{options_.profile_dir, options_.reference_standards_json,
-                                                     options_.batch_results_root,
-                                                     [this](std::stop_token stop) { return release_instruments(std::move(stop)); }})),
+      batch_(make_batch_service(
+          board_, BatchContext{options_.profile_dir, options_.reference_standards_json, options_.batch_results_root,
+                               [this](std::stop_token stop) { return release_instruments(std::move(stop)); }})),
       control_(64),
       control_thread_([this](std::stop_token st) { run_control(std::move(st)); }) {
   board_.update([&](StatusSnapshot& st) {

@@ -36,7 +36,9 @@ struct LaserControl::State {
 };
 
 LaserControl::LaserControl(StatusBoard& board, LaserControlOptions options)
-    : board_(board), options_(std::move(options)), queue_(options_.queue_capacity),
+    : board_(board),
+      options_(std::move(options)),
+      queue_(options_.queue_capacity),
       thread_([this](std::stop_token st) { run(std::move(st)); }) {}
 
 LaserControl::~LaserControl() { shutdown(); }
@@ -71,8 +73,8 @@ void LaserControl::run(std::stop_token stop) {
     }
     ui.uri = s.uri;
     board_.update([&](StatusSnapshot& st) {
-      const auto connection = st.device.laser.connection == Connection::failed && !s.worker ? Connection::failed
-                                                                                              : ui.connection;
+      const auto connection =
+          st.device.laser.connection == Connection::failed && !s.worker ? Connection::failed : ui.connection;
       st.device.laser = ui;
       st.device.laser.connection = connection;
       if (s.worker) st.device.last_contact_s = board_.seconds_since_start();
@@ -198,7 +200,8 @@ void LaserControl::run(std::stop_token stop) {
     // Safety commands first, whatever else is queued; the rest only while the worker has room.
     for (auto pending = queue_.pending(); !pending.empty(); pending = queue_.pending()) {
       if (!is_safety_command(pending.front()) && s.in_flight.size() >= k_max_in_flight) {
-        bool any_safety = std::any_of(pending.begin(), pending.end(), [](const UiCommand& p) { return is_safety_command(p); });
+        bool any_safety =
+            std::any_of(pending.begin(), pending.end(), [](const UiCommand& p) { return is_safety_command(p); });
         if (!any_safety) break;
       }
       auto c = queue_.try_pop();

@@ -23,8 +23,10 @@ LaserStatus to_ui_status(const LaserSnapshot& snap, bool operator_armed, double 
   l.connection = snap.connected ? Connection::connected : Connection::disconnected;
   l.model = id.model;
   l.state = snap.connected ? to_ui(st.state) : LaserState::unknown;
-  if (!st.interlock_closed) l.interlock = InterlockState::not_readable;
-  else l.interlock = *st.interlock_closed ? InterlockState::closed : InterlockState::open;
+  if (!st.interlock_closed)
+    l.interlock = InterlockState::not_readable;
+  else
+    l.interlock = *st.interlock_closed ? InterlockState::closed : InterlockState::open;
   l.operator_armed = operator_armed;
   l.enable_pending = snap.emission_requested && st.state != instruments::LaserState::emitting;
   l.fault_bits = st.fault_bits;

@@ -33,12 +33,14 @@ struct PowerMeterWorker::State {
   PowerMeterStatus status;
   double wavelength_nm = 0;  // what the calibration word was last set to
   int failures = 0;
-  std::string last_error;    // logged once while it repeats
+  std::string last_error;  // logged once while it repeats
   SteadyClock::time_point retry_after{};
 };
 
 PowerMeterWorker::PowerMeterWorker(StatusBoard& board, PowerMeterWorkerOptions options)
-    : board_(board), options_(std::move(options)), queue_(options_.queue_capacity),
+    : board_(board),
+      options_(std::move(options)),
+      queue_(options_.queue_capacity),
       thread_([this](std::stop_token st) { run(std::move(st)); }) {}
 
 PowerMeterWorker::~PowerMeterWorker() {
@@ -113,15 +115,18 @@ void PowerMeterWorker::run(std::stop_token stop) {
     board_.update([&](StatusSnapshot& st) {
       s.status.uri = s.uri;
       st.device.power_meter = s.status;
-      board_.append_log(st, LogLevel::info,
-                        fmt::format("power meter {} connected: {} {} (serial {})", uri, id.vendor, id.model, id.serial));
+      board_.append_log(
+          st, LogLevel::info,
+          fmt::format("power meter {} connected: {} {} (serial {})", uri, id.vendor, id.model, id.serial));
     });
   };
 
   while (!stop.stop_requested()) {
     while (auto c = queue_.try_pop()) {
-      if (const auto* v = std::get_if<cmd::Connect>(&*c)) connect(v->uri);
-      else if (holds<cmd::Disconnect>(*c)) disconnect();
+      if (const auto* v = std::get_if<cmd::Connect>(&*c))
+        connect(v->uri);
+      else if (holds<cmd::Disconnect>(*c))
+        disconnect();
     }
     if (!s.device || SteadyClock::now() < s.retry_after) {
       queue_.wait_for(stop, 50ms);

@@ -41,7 +41,9 @@ struct SpectrometerWorker::State {
 };
 
 SpectrometerWorker::SpectrometerWorker(StatusBoard& board, SpectrometerWorkerOptions options)
-    : board_(board), options_(std::move(options)), queue_(options_.queue_capacity),
+    : board_(board),
+      options_(std::move(options)),
+      queue_(options_.queue_capacity),
       thread_([this](std::stop_token st) { run(std::move(st)); }) {}
 
 SpectrometerWorker::~SpectrometerWorker() {

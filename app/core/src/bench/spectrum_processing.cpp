@@ -36,11 +36,11 @@ Result<void> process_spectrum(SpectrumSnapshot& snap, const ProcessingSettings& 
   snap.peaks.clear();
   for (const auto& p : r->peaks)
     if (p.snr >= settings.peak_threshold_sigma) snap.peaks.push_back({p.position, p.height, {}});
-  snap.processing_source = settings.baseline
-                               ? fmt::format("spectra pipeline: arPLS (lambda 1e{:.1f}), find_peaks SNR >= {:.1f}",
-                                             settings.baseline_lambda_log10, settings.peak_threshold_sigma)
-                               : fmt::format("spectra pipeline: no baseline, find_peaks SNR >= {:.1f}",
-                                             settings.peak_threshold_sigma);
+  snap.processing_source =
+      settings.baseline
+          ? fmt::format("spectra pipeline: arPLS (lambda 1e{:.1f}), find_peaks SNR >= {:.1f}",
+                        settings.baseline_lambda_log10, settings.peak_threshold_sigma)
+          : fmt::format("spectra pipeline: no baseline, find_peaks SNR >= {:.1f}", settings.peak_threshold_sigma);
   return {};
 }
 

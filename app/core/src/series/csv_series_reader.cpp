@@ -46,7 +46,9 @@ Result<SeriesContents> read_csv_series(const std::filesystem::path& path) {
   bool have_columns = false;
   std::size_t pixels = 0;
   std::vector<std::string_view> cells;
-  const auto bad = [&](std::string_view what) { return fail(Errc::parse_error, fmt::format("{}:{}: {}", name, line_no, what)); };
+  const auto bad = [&](std::string_view what) {
+    return fail(Errc::parse_error, fmt::format("{}:{}: {}", name, line_no, what));
+  };
   while (!rest.empty()) {
     const std::size_t nl = rest.find('\n');
     if (nl == std::string_view::npos) {  // a row cut by a crash
@@ -73,13 +75,20 @@ Result<SeriesContents> read_csv_series(const std::filesystem::path& path) {
           return {};
         };
         Result<void> r;
-        if (key == "instrument") c.meta.instrument = value;
-        else if (key == "serial") c.meta.serial = value;
-        else if (key == "start_time_utc") c.meta.start_time_utc = value;
-        else if (key == "software_version") c.meta.software_version = value;
-        else if (key == "x_unit") c.meta.x_unit = value;
-        else if (key == "excitation_nm") r = num(c.meta.excitation_nm);
-        else if (key == "power_mw") r = num(c.meta.power_mw);
+        if (key == "instrument")
+          c.meta.instrument = value;
+        else if (key == "serial")
+          c.meta.serial = value;
+        else if (key == "start_time_utc")
+          c.meta.start_time_utc = value;
+        else if (key == "software_version")
+          c.meta.software_version = value;
+        else if (key == "x_unit")
+          c.meta.x_unit = value;
+        else if (key == "excitation_nm")
+          r = num(c.meta.excitation_nm);
+        else if (key == "power_mw")
+          r = num(c.meta.power_mw);
         else if (key == "integration_ms") {
           std::optional<double> t;
           r = num(t);
@@ -95,10 +104,12 @@ Result<SeriesContents> read_csv_series(const std::filesystem::path& path) {
         continue;
       }
       split(line, cells);
-      if (cells.size() < 3 || cells[0] != "seq" || cells[1] != "t_s") return bad("expected the column row 'seq,t_s,x...'");
+      if (cells.size() < 3 || cells[0] != "seq" || cells[1] != "t_s")
+        return bad("expected the column row 'seq,t_s,x...'");
       c.meta.x.resize(cells.size() - 2);
       for (std::size_t i = 2; i < cells.size(); ++i)
-        if (!parse_number(cells[i], c.meta.x[i - 2])) return bad(fmt::format("column {}: x value '{}' is not a number", i + 1, cells[i]));
+        if (!parse_number(cells[i], c.meta.x[i - 2]))
+          return bad(fmt::format("column {}: x value '{}' is not a number", i + 1, cells[i]));
       if (pixels != 0 && pixels != c.meta.x.size())
         return bad(fmt::format("{} x columns, the header says {} pixels", c.meta.x.size(), pixels));
       pixels = c.meta.x.size();

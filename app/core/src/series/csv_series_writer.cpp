@@ -29,7 +29,8 @@ void append_number(std::string& out, std::uint64_t v) {
 }
 
 Result<std::string> format_header(const std::filesystem::path& path, const SeriesMetadata& meta) {
-  if (meta.x.empty()) return fail(Errc::invalid_argument, fmt::format("{}: series metadata has no x axis", path.string()));
+  if (meta.x.empty())
+    return fail(Errc::invalid_argument, fmt::format("{}: series metadata has no x axis", path.string()));
   std::string out;
   out += k_magic;
   out += '\n';
@@ -72,7 +73,11 @@ class CsvSeriesWriter final : public SeriesWriter {
  public:
   CsvSeriesWriter(PosixFile file, std::filesystem::path path, std::size_t pixels, SeriesWriterOptions options,
                   std::uint64_t bytes, std::uint64_t next_seq)
-      : file_(std::move(file)), path_(std::move(path)), pixels_(pixels), options_(options), bytes_(bytes),
+      : file_(std::move(file)),
+        path_(std::move(path)),
+        pixels_(pixels),
+        options_(options),
+        bytes_(bytes),
         next_seq_(next_seq) {
     if (options_.block_frames == 0) options_.block_frames = 1;
     buffer_.reserve(options_.block_frames * pixels_ * 12);
@@ -81,10 +86,11 @@ class CsvSeriesWriter final : public SeriesWriter {
 
   Result<void> append(const SeriesFrameView& f) override {
     if (error_) return tl::unexpected(*error_);
-    if (!file_.is_open()) return fail(Errc::invalid_argument, fmt::format("{}: series file already closed", path_.string()));
+    if (!file_.is_open())
+      return fail(Errc::invalid_argument, fmt::format("{}: series file already closed", path_.string()));
     if (f.counts.size() != pixels_)
-      return fail(Errc::invalid_argument,
-                  fmt::format("{}: frame {} has {} values, the series has {} pixels", path_.string(), f.seq, f.counts.size(), pixels_));
+      return fail(Errc::invalid_argument, fmt::format("{}: frame {} has {} values, the series has {} pixels",
+                                                      path_.string(), f.seq, f.counts.size(), pixels_));
     csv::append_number(buffer_, f.seq);
     buffer_ += ',';
     csv::append_number(buffer_, f.t_s);
@@ -170,7 +176,8 @@ Result<std::unique_ptr<SeriesWriter>> resume_csv(const std::filesystem::path& pa
 
 }  // namespace
 
-Result<std::unique_ptr<SeriesWriter>> open_csv_series_writer(const std::filesystem::path& path, const SeriesMetadata& meta,
+Result<std::unique_ptr<SeriesWriter>> open_csv_series_writer(const std::filesystem::path& path,
+                                                             const SeriesMetadata& meta,
                                                              const SeriesWriterOptions& options) {
   auto header = csv::format_header(path, meta);
   if (!header) return tl::unexpected(header.error());

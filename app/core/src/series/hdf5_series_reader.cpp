@@ -77,7 +77,8 @@ Result<SeriesContents> read_hdf5_series(const std::filesystem::path& path) {
   if (c.meta.store_raw) rows = std::min(rows, rows_of(f, "raw"));
   if (!unclosed) rows = frames;  // a closed file must be whole: a short dataset is an error below
   const bool exact = !unclosed;
-  if (auto r = read_prefix(f, path, "sequence", H5T_NATIVE_UINT64, rows, 1, c.seq, exact); !r) return tl::unexpected(r.error());
+  if (auto r = read_prefix(f, path, "sequence", H5T_NATIVE_UINT64, rows, 1, c.seq, exact); !r)
+    return tl::unexpected(r.error());
   if (auto r = read_prefix(f, path, "timestamps_s", H5T_NATIVE_DOUBLE, rows, 1, c.t_s, exact); !r)
     return tl::unexpected(r.error());
   if (unclosed) rows = h5::complete_rows(c.seq, c.t_s);
@@ -87,7 +88,8 @@ Result<SeriesContents> read_hdf5_series(const std::filesystem::path& path) {
   if (auto r = read_prefix(f, path, "spectra", H5T_NATIVE_DOUBLE, rows, pixels, c.counts, exact); !r)
     return tl::unexpected(r.error());
   if (c.meta.store_raw)
-    if (auto r = read_prefix(f, path, "raw", H5T_NATIVE_UINT16, rows, pixels, c.raw, exact); !r) return tl::unexpected(r.error());
+    if (auto r = read_prefix(f, path, "raw", H5T_NATIVE_UINT16, rows, pixels, c.raw, exact); !r)
+      return tl::unexpected(r.error());
   return c;
 }
 

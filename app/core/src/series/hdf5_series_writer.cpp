@@ -39,7 +39,8 @@ constexpr std::string_view k_format = "ramanbench-series-1";
 
 bool write_string_attr(hid_t obj, const char* name, const std::string& value) {
   h5::Id type(H5Tcopy(H5T_C_S1));
-  if (!type.valid() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0) return false;
+  if (!type.valid() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
+    return false;
   h5::Id space(H5Screate(H5S_SCALAR));
   h5::Id attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
   const char* p = value.c_str();
@@ -64,7 +65,8 @@ h5::Id create_extendible(hid_t file, const char* name, hid_t file_type, int rank
 }
 
 // Rows [first, first + rows) of `dataset`, after growing it to first + rows.
-bool append_rows(hid_t dataset, hid_t mem_type, int rank, hsize_t first, hsize_t rows, hsize_t pixels, const void* data) {
+bool append_rows(hid_t dataset, hid_t mem_type, int rank, hsize_t first, hsize_t rows, hsize_t pixels,
+                 const void* data) {
   const std::array<hsize_t, 2> dims{first + rows, pixels};
   if (H5Dset_extent(dataset, dims.data()) < 0) return false;
   h5::Id file_space(H5Dget_space(dataset));
@@ -111,7 +113,8 @@ class Hdf5SeriesWriter final : public SeriesWriter {
     }
     const hid_t root = file_.get();
     bool ok = write_string_attr(root, "format", std::string(k_format)) &&
-              write_string_attr(root, "instrument", meta.instrument) && write_string_attr(root, "serial", meta.serial) &&
+              write_string_attr(root, "instrument", meta.instrument) &&
+              write_string_attr(root, "serial", meta.serial) &&
               write_double_attr(root, "integration_ms", meta.integration_ms) &&
               write_string_attr(root, "start_time_utc", meta.start_time_utc) &&
               write_string_attr(root, "software_version",
@@ -133,7 +136,8 @@ class Hdf5SeriesWriter final : public SeriesWriter {
   // after the last complete frame.
   Result<void> reopen(const SeriesMetadata& meta) {
     auto refuse = [&](const std::string& why) {
-      return fail(Errc::parse_error, fmt::format("{}: cannot continue the series: {}{}", path_.string(), why, k_continue_hint));
+      return fail(Errc::parse_error,
+                  fmt::format("{}: cannot continue the series: {}{}", path_.string(), why, k_continue_hint));
     };
     // A killed writer left the "open for writing" mark, and a superblock whose recorded end
     // may precede the last chunks it wrote (inside the space reserved for them): clear the
@@ -156,7 +160,8 @@ class Hdf5SeriesWriter final : public SeriesWriter {
       return refuse(fmt::format("not a RamanBench series (root attribute format is not {})", k_format));
     SeriesMetadata in_file;
     in_file.serial = h5::read_string_attr(f, "serial").value_or("");
-    in_file.integration_ms = h5::read_double_attr(f, "integration_ms").value_or(std::numeric_limits<double>::quiet_NaN());
+    in_file.integration_ms =
+        h5::read_double_attr(f, "integration_ms").value_or(std::numeric_limits<double>::quiet_NaN());
     in_file.start_time_utc = h5::read_string_attr(f, "start_time_utc").value_or("");
     in_file.store_raw = H5Lexists(f, "raw", H5P_DEFAULT) > 0;
     {
@@ -185,7 +190,8 @@ class Hdf5SeriesWriter final : public SeriesWriter {
       longest = std::max(longest, (*d)[0]);
     }
     const auto sd = h5::dims_of(spectra_.get());
-    if ((*sd)[1] != pixels_) return refuse(fmt::format("/spectra has {} columns, the device {} pixels", (*sd)[1], pixels_));
+    if ((*sd)[1] != pixels_)
+      return refuse(fmt::format("/spectra has {} columns, the device {} pixels", (*sd)[1], pixels_));
     std::vector<std::uint64_t> seq(static_cast<std::size_t>(rows));
     std::vector<double> t(static_cast<std::size_t>(rows));
     if (rows > 0) {
@@ -197,7 +203,8 @@ class Hdf5SeriesWriter final : public SeriesWriter {
         const hsize_t start = 0;
         if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr) < 0 ||
             H5Dread(ds, type, mem.get(), space.get(), H5P_DEFAULT, data) < 0)
-          return tl::unexpected(h5::error(path_, "cannot continue the series: cannot read /sequence and /timestamps_s"));
+          return tl::unexpected(
+              h5::error(path_, "cannot continue the series: cannot read /sequence and /timestamps_s"));
       }
     }
     const std::size_t keep = h5::complete_rows(seq, t);
@@ -208,7 +215,8 @@ class Hdf5SeriesWriter final : public SeriesWriter {
         if (H5Dset_extent(ds, dims.data()) < 0)
           return tl::unexpected(h5::error(path_, "cannot continue the series: cannot cut the incomplete rows"));
       }
-      if (H5Fflush(f, H5F_SCOPE_LOCAL) < 0) return tl::unexpected(h5::error(path_, "cannot continue the series: flush"));
+      if (H5Fflush(f, H5F_SCOPE_LOCAL) < 0)
+        return tl::unexpected(h5::error(path_, "cannot continue the series: flush"));
     }
     // A file of the older format (superblock before version 3) continues without SWMR.
     if (H5Fstart_swmr_write(f) < 0) H5Eclear2(H5E_DEFAULT);
@@ -221,10 +229,12 @@ class Hdf5SeriesWriter final : public SeriesWriter {
 
   Result<void> append(const SeriesFrameView& f) override {
     if (error_) return tl::unexpected(*error_);
-    if (!file_.valid()) return fail(Errc::invalid_argument, fmt::format("{}: series file already closed", path_.string()));
+    if (!file_.valid())
+      return fail(Errc::invalid_argument, fmt::format("{}: series file already closed", path_.string()));
     if (f.counts.size() != pixels_ || (store_raw_ && f.raw.size() != pixels_))
-      return fail(Errc::invalid_argument, fmt::format("{}: frame {} has {} counts and {} raw values, the series has {} pixels",
-                                                      path_.string(), f.seq, f.counts.size(), f.raw.size(), pixels_));
+      return fail(Errc::invalid_argument,
+                  fmt::format("{}: frame {} has {} counts and {} raw values, the series has {} pixels", path_.string(),
+                              f.seq, f.counts.size(), f.raw.size(), pixels_));
     counts_.insert(counts_.end(), f.counts.begin(), f.counts.end());
     if (store_raw_) raw_.insert(raw_.end(), f.raw.begin(), f.raw.end());
     seq_.push_back(f.seq);
@@ -286,7 +296,8 @@ class Hdf5SeriesWriter final : public SeriesWriter {
     t_ds_.reset();
     const herr_t rc = file_.reset();
     // Hand back the space reserved and not used (the file closed consistent at `end`).
-    if (rc >= 0 && known_end && reserve_fd_ >= 0 && ::ftruncate(reserve_fd_, static_cast<off_t>(end)) == 0) bytes_ = end;
+    if (rc >= 0 && known_end && reserve_fd_ >= 0 && ::ftruncate(reserve_fd_, static_cast<off_t>(end)) == 0)
+      bytes_ = end;
     if (reserve_fd_ >= 0) ::close(reserve_fd_);
     reserve_fd_ = -1;
     if (!r) return r;
@@ -354,9 +365,11 @@ class Hdf5SeriesWriter final : public SeriesWriter {
 
 }  // namespace
 
-Result<std::unique_ptr<SeriesWriter>> open_hdf5_series_writer(const std::filesystem::path& path, const SeriesMetadata& meta,
+Result<std::unique_ptr<SeriesWriter>> open_hdf5_series_writer(const std::filesystem::path& path,
+                                                              const SeriesMetadata& meta,
                                                               const SeriesWriterOptions& options) {
-  if (meta.x.empty()) return fail(Errc::invalid_argument, fmt::format("{}: series metadata has no x axis", path.string()));
+  if (meta.x.empty())
+    return fail(Errc::invalid_argument, fmt::format("{}: series metadata has no x axis", path.string()));
   auto w = std::make_unique<Hdf5SeriesWriter>(path, meta.x.size(), meta.store_raw, options.block_frames);
   const bool resume = options.resume && std::filesystem::exists(path);
   Result<void> r;

@@ -98,14 +98,16 @@ bool read_rows(hid_t dataset, hid_t mem_type, hsize_t rows, hsize_t cols, void* 
   const std::array<hsize_t, 2> start{0, 0};
   const std::array<hsize_t, 2> count{rows, cols};
   Id mem(H5Screate_simple(rank, count.data(), nullptr));
-  return mem.valid() && H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) >= 0 &&
+  return mem.valid() &&
+         H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) >= 0 &&
          H5Dread(dataset, mem_type, mem.get(), space.get(), H5P_DEFAULT, out) >= 0;
 }
 
 std::size_t complete_rows(const std::vector<std::uint64_t>& seq, const std::vector<double>& t_s) {
   const std::size_t n = std::min(seq.size(), t_s.size());
   std::size_t keep = 0;
-  while (keep < n && std::isfinite(t_s[keep]) && (keep == 0 || (seq[keep] > seq[keep - 1] && t_s[keep] >= t_s[keep - 1])))
+  while (keep < n && std::isfinite(t_s[keep]) &&
+         (keep == 0 || (seq[keep] > seq[keep - 1] && t_s[keep] >= t_s[keep - 1])))
     ++keep;
   return keep;
 }

@@ -25,6 +25,7 @@ std::mutex& library_mutex();
 class LibraryLock {
  public:
   LibraryLock();
+
  private:
   std::lock_guard<std::mutex> lock_;
 };

@@ -55,8 +55,10 @@ Result<void> PosixFile::write_all(std::string_view data) {
 }
 
 Result<void> PosixFile::truncate(std::uint64_t size) {
-  if (::ftruncate(fd_, static_cast<off_t>(size)) != 0) return tl::unexpected(errno_error(path_, "truncate failed", errno));
-  if (::lseek(fd_, static_cast<off_t>(size), SEEK_SET) < 0) return tl::unexpected(errno_error(path_, "seek failed", errno));
+  if (::ftruncate(fd_, static_cast<off_t>(size)) != 0)
+    return tl::unexpected(errno_error(path_, "truncate failed", errno));
+  if (::lseek(fd_, static_cast<off_t>(size), SEEK_SET) < 0)
+    return tl::unexpected(errno_error(path_, "seek failed", errno));
   return {};
 }
 

@@ -20,7 +20,7 @@ class PosixFile {
   PosixFile(const PosixFile&) = delete;
   PosixFile& operator=(const PosixFile&) = delete;
 
-  static Result<PosixFile> create_new(const std::filesystem::path& path);  // O_EXCL
+  static Result<PosixFile> create_new(const std::filesystem::path& path);     // O_EXCL
   static Result<PosixFile> open_existing(const std::filesystem::path& path);  // read + write
 
   Result<void> write_all(std::string_view data);

@@ -19,8 +19,8 @@ std::string utc_now_iso8601() {
   std::tm tm{};
   gmtime_r(&t, &tm);
   const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
-  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour,
-                     tm.tm_min, tm.tm_sec, ms);
+  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
+                     tm.tm_hour, tm.tm_min, tm.tm_sec, ms);
 }
 
 // Seconds from an ISO 8601 UTC time as written above ("2026-12-14T22:31:05.123Z") to now.
@@ -28,8 +28,8 @@ std::optional<double> seconds_since(const std::string& iso) {
   std::tm tm{};
   int ms = 0;
   char dot = 0;
-  const int n = std::sscanf(iso.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%c%3d", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour,
-                            &tm.tm_min, &tm.tm_sec, &dot, &ms);
+  const int n = std::sscanf(iso.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%c%3d", &tm.tm_year, &tm.tm_mon, &tm.tm_mday,
+                            &tm.tm_hour, &tm.tm_min, &tm.tm_sec, &dot, &ms);
   if (n < 6) return std::nullopt;
   if (n < 8 || dot != '.') ms = 0;
   tm.tm_year -= 1900;
@@ -42,11 +42,13 @@ std::optional<double> seconds_since(const std::string& iso) {
 
 }  // namespace
 
-Result<SeriesReport> run_series(instruments::Spectrometer& spectrometer, const SeriesOptions& options, std::stop_token stop) {
+Result<SeriesReport> run_series(instruments::Spectrometer& spectrometer, const SeriesOptions& options,
+                                std::stop_token stop) {
   if (!options.frames && !options.duration)
     return fail(Errc::invalid_argument, "series: give a number of frames or a duration");
   if (options.frames && *options.frames == 0) return fail(Errc::invalid_argument, "series: frames must be at least 1");
-  if (options.duration && options.duration->count() <= 0) return fail(Errc::invalid_argument, "series: duration must be positive");
+  if (options.duration && options.duration->count() <= 0)
+    return fail(Errc::invalid_argument, "series: duration must be positive");
   if (options.out.empty()) return fail(Errc::invalid_argument, "series: no output file");
   SeriesFormat format = SeriesFormat::hdf5;
   if (options.format) {
@@ -132,7 +134,8 @@ Result<SeriesReport> run_series(instruments::Spectrometer& spectrometer, const S
   if (fault)
     return fail(fault->code, fmt::format("{} (series stopped after {} frames; {} keeps {})", fault->message, taken,
                                          options.out.string(), already + finished->frames_written));
-  return SeriesReport{options.out, *finished, reason, std::chrono::duration_cast<std::chrono::nanoseconds>(elapsed), continued};
+  return SeriesReport{options.out, *finished, reason, std::chrono::duration_cast<std::chrono::nanoseconds>(elapsed),
+                      continued};
 }
 
 }  // namespace ramanbench::core::series

@@ -9,7 +9,8 @@ namespace ramanbench::core::series {
 
 using Clock = std::chrono::steady_clock;
 
-SeriesRecorder::SeriesRecorder(std::unique_ptr<SeriesWriter> writer, std::size_t pixel_count, SeriesRecorderOptions options)
+SeriesRecorder::SeriesRecorder(std::unique_ptr<SeriesWriter> writer, std::size_t pixel_count,
+                               SeriesRecorderOptions options)
     : writer_(std::move(writer)), path_(writer_->path()), pixel_count_(pixel_count), options_(options) {
   if (options_.ring_capacity == 0) options_.ring_capacity = 1;
   slots_.resize(options_.ring_capacity);
@@ -34,15 +35,16 @@ void SeriesRecorder::set_error(Error e) {
 }
 
 Result<PushOutcome> SeriesRecorder::push(const SeriesFrameView& frame) {
-  if (finished_ || stopping_.load()) return fail(Errc::invalid_argument, fmt::format("{}: series already finished", path_.string()));
+  if (finished_ || stopping_.load())
+    return fail(Errc::invalid_argument, fmt::format("{}: series already finished", path_.string()));
   if (failed_.load()) {
     std::lock_guard lock(mutex_);
     return tl::unexpected(*error_);
   }
   if (frame.counts.size() != pixel_count_ || (!frame.raw.empty() && frame.raw.size() != pixel_count_))
-    return fail(Errc::invalid_argument, fmt::format("{}: frame {} has {} counts and {} raw values, the series has {} pixels",
-                                                    path_.string(), frame.seq, frame.counts.size(), frame.raw.size(),
-                                                    pixel_count_));
+    return fail(Errc::invalid_argument,
+                fmt::format("{}: frame {} has {} counts and {} raw values, the series has {} pixels", path_.string(),
+                            frame.seq, frame.counts.size(), frame.raw.size(), pixel_count_));
   acquired_.fetch_add(1, std::memory_order_relaxed);
   const std::uint64_t head = head_.load(std::memory_order_relaxed);
   const std::uint64_t tail = tail_.load(std::memory_order_acquire);

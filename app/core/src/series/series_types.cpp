@@ -12,7 +12,8 @@ namespace ramanbench::core::series {
 
 Result<SeriesFormat> series_format_from_path(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".h5" || ext == ".hdf5") return SeriesFormat::hdf5;
   if (ext == ".csv") return SeriesFormat::csv;
   return fail(Errc::invalid_argument,
@@ -34,7 +35,8 @@ Result<SeriesContents> read_series(const std::filesystem::path& path) {
 }
 
 Result<std::unique_ptr<SeriesWriter>> open_series_writer(SeriesFormat format, const std::filesystem::path& path,
-                                                         const SeriesMetadata& meta, const SeriesWriterOptions& options) {
+                                                         const SeriesMetadata& meta,
+                                                         const SeriesWriterOptions& options) {
   return format == SeriesFormat::hdf5 ? open_hdf5_series_writer(path, meta, options)
                                       : open_csv_series_writer(path, meta, options);
 }

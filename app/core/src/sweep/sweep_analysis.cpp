@@ -14,8 +14,8 @@ constexpr double k_same_excitation_nm = 0.05;
 
 Result<void> check_spectrum(const SweepSpectrum& s) {
   const auto bad = [&](std::string_view why) {
-    return fail(Errc::invalid_argument,
-                fmt::format("sweep: spectrum of '{}' at {} nm, repeat {}: {}", s.sample, s.excitation_nm, s.repeat, why));
+    return fail(Errc::invalid_argument, fmt::format("sweep: spectrum of '{}' at {} nm, repeat {}: {}", s.sample,
+                                                    s.excitation_nm, s.repeat, why));
   };
   if (s.shift_cm1.empty() || s.shift_cm1.size() != s.corrected.size()) return bad("x and y sizes differ or are empty");
   if (!(s.noise_sigma > 0) || !std::isfinite(s.noise_sigma)) return bad("noise sigma must be > 0");
@@ -42,7 +42,8 @@ std::vector<double> cluster_bands(std::span<const SweepSpectrum* const> spectra,
       for (std::size_t j = start; j < i; ++j) who.push_back(pos[j].second);
       std::sort(who.begin(), who.end());
       const auto distinct = std::unique(who.begin(), who.end()) - who.begin();
-      if (i > start && distinct >= std::min<std::ptrdiff_t>(o.min_spectra_per_band, static_cast<std::ptrdiff_t>(spectra.size())))
+      if (i > start &&
+          distinct >= std::min<std::ptrdiff_t>(o.min_spectra_per_band, static_cast<std::ptrdiff_t>(spectra.size())))
         bands.push_back(pos[start + (i - start) / 2].first);
       start = i;
     }
@@ -52,8 +53,8 @@ std::vector<double> cluster_bands(std::span<const SweepSpectrum* const> spectra,
 
 struct BandSample {
   double height = 0, snr = 0, rate = 0;
-  bool covered = false;   // the band lies inside this spectrum's axis
-  bool found = false;     // a detected peak belongs to it
+  bool covered = false;  // the band lies inside this spectrum's axis
+  bool found = false;    // a detected peak belongs to it
 };
 
 // The band's value in one spectrum is the pipeline's nearest detected peak within the
@@ -179,8 +180,8 @@ Result<std::vector<SweepResult>> analyse_sweep(std::span<const SweepSpectrum> sp
     SweepResult r;
     r.sample = name;
     for (const auto* s : mine)
-      if (!s->simulated_sample.empty() &&
-          std::find(r.simulated_samples.begin(), r.simulated_samples.end(), s->simulated_sample) == r.simulated_samples.end())
+      if (!s->simulated_sample.empty() && std::find(r.simulated_samples.begin(), r.simulated_samples.end(),
+                                                    s->simulated_sample) == r.simulated_samples.end())
         r.simulated_samples.push_back(s->simulated_sample);
     r.lambda_opt_nm = o.lambda_opt_nm;
     r.lambda_opt_sigma_nm = o.lambda_opt_sigma_nm;

@@ -136,27 +136,33 @@ std::string inputs_text(const SweepResult& r) {
     for (const auto& b : model->bands) paper_bands = paper_bands || b.min_excitation_nm > 0;
     out += fmt::format("\nSimulated sample '{}' (inputs of the simulation, not findings): bands {}. {}\n", name,
                        instruments::describe_inputs(*model),
-                       paper_bands ? "The bands that appear only at long excitation are taken from the paper: any advantage "
-                                     "of long excitation that rests on them was put in, not measured. The claim above uses "
-                                     "a band seen at every excitation."
-                                   : "Every band appears at every excitation: differences between excitations come from "
-                                     "the nu^4 scattering law and the detectors' quantum efficiency alone.");
+                       paper_bands
+                           ? "The bands that appear only at long excitation are taken from the paper: any advantage "
+                             "of long excitation that rests on them was put in, not measured. The claim above uses "
+                             "a band seen at every excitation."
+                           : "Every band appears at every excitation: differences between excitations come from "
+                             "the nu^4 scattering law and the detectors' quantum efficiency alone.");
   }
   return out;
 }
 
 std::string claim_text(const ClaimCheck& c) {
-  if (!c.evaluated) return fmt::format("Paper's claim (1100 nm gives ~20 % more Raman intensity than 325 or 735 nm): "
-                                       "not evaluated, {}.", c.why_not);
-  const auto interval = [](double g, double s) { return fmt::format("[{:+.1f}, {:+.1f}] %", g - 1.96 * s, g + 1.96 * s); };
-  return fmt::format("Paper's claim (1100 nm gives ~20 % more Raman intensity than 325 or 735 nm), measured on the "
-                     "{:.0f} cm-1 band per mW s: {:+.1f} % against 325 nm (95 % {}, {}), {:+.1f} % against 735 nm "
-                     "(95 % {}, {}): {}. Supported means every 95 % interval lies inside 20 +- 10 %; contradicted, "
-                     "that one excludes 20 %; inconclusive, neither.",
-                     c.band_cm1, c.gain_vs_325_percent, interval(c.gain_vs_325_percent, c.sigma_vs_325_percent),
-                     to_string(c.verdict_vs_325), c.gain_vs_735_percent,
-                     interval(c.gain_vs_735_percent, c.sigma_vs_735_percent), to_string(c.verdict_vs_735),
-                     to_string(c.verdict));
+  if (!c.evaluated)
+    return fmt::format(
+        "Paper's claim (1100 nm gives ~20 % more Raman intensity than 325 or 735 nm): "
+        "not evaluated, {}.",
+        c.why_not);
+  const auto interval = [](double g, double s) {
+    return fmt::format("[{:+.1f}, {:+.1f}] %", g - 1.96 * s, g + 1.96 * s);
+  };
+  return fmt::format(
+      "Paper's claim (1100 nm gives ~20 % more Raman intensity than 325 or 735 nm), measured on the "
+      "{:.0f} cm-1 band per mW s: {:+.1f} % against 325 nm (95 % {}, {}), {:+.1f} % against 735 nm "
+      "(95 % {}, {}): {}. Supported means every 95 % interval lies inside 20 +- 10 %; contradicted, "
+      "that one excludes 20 %; inconclusive, neither.",
+      c.band_cm1, c.gain_vs_325_percent, interval(c.gain_vs_325_percent, c.sigma_vs_325_percent),
+      to_string(c.verdict_vs_325), c.gain_vs_735_percent, interval(c.gain_vs_735_percent, c.sigma_vs_735_percent),
+      to_string(c.verdict_vs_735), to_string(c.verdict));
 }
 
 }  // namespace
@@ -185,9 +191,10 @@ std::string format_sweep_table(const SweepResult& r) {
 Result<std::vector<fs::path>> write_sweep_report(const fs::path& dir, std::span<const SweepResult> results,
                                                  std::span<const SweepSpectrum> spectra) {
   std::vector<fs::path> written;
-  std::string md = "# Excitation sweep\n\nMeasured from the processed spectra of this run (heights of the "
-                   "baseline-corrected bands; SNR = height / noise sigma; rates per mW of laser power and second of "
-                   "integration).\n";
+  std::string md =
+      "# Excitation sweep\n\nMeasured from the processed spectra of this run (heights of the "
+      "baseline-corrected bands; SNR = height / noise sigma; rates per mW of laser power and second of "
+      "integration).\n";
   for (const auto& r : results) {
     const std::string stem = safe_stem(r.sample) + "_sweep";
     const fs::path csv = dir / (stem + ".csv");
@@ -196,7 +203,8 @@ Result<std::vector<fs::path>> write_sweep_report(const fs::path& dir, std::span<
     if (!r.rows.empty() && !r.bands_cm1.empty()) {
       const fs::path png = dir / (stem + ".png");
       const auto charts = charts_of(r, spectra);
-      if (auto w = write_chart_grid_png(png, charts, static_cast<int>(charts.size()), 700, 480); !w) return tl::unexpected(w.error());
+      if (auto w = write_chart_grid_png(png, charts, static_cast<int>(charts.size()), 700, 480); !w)
+        return tl::unexpected(w.error());
       written.push_back(png);
       md += fmt::format("\n## {}\n\n![{}]({}.png)\n", r.sample, r.sample, stem);
     } else {
@@ -208,9 +216,10 @@ Result<std::vector<fs::path>> write_sweep_report(const fs::path& dir, std::span<
     for (std::size_t i = 0; i < r.bands_cm1.size(); ++i) md += "---|";
     md += "\n";
     for (const auto& row : r.rows) {
-      md += fmt::format("| {:.3f}{} | {} |", row.excitation_nm, row.excitation_nm == r.best_excitation_nm ? " (best)" : "",
-                        row.repeats);
-      for (const auto& b : row.bands) md += b.detected ? fmt::format(" {:.1f} |", b.snr) : fmt::format(" ({:.1f}) |", b.snr);
+      md += fmt::format("| {:.3f}{} | {} |", row.excitation_nm,
+                        row.excitation_nm == r.best_excitation_nm ? " (best)" : "", row.repeats);
+      for (const auto& b : row.bands)
+        md += b.detected ? fmt::format(" {:.1f} |", b.snr) : fmt::format(" ({:.1f}) |", b.snr);
       md += "\n";
     }
     md += "\nValues in parentheses are below the detection SNR.\n";

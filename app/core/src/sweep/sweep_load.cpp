@@ -112,7 +112,8 @@ Result<SweepSpectrum> load_sweep_spectrum(const fs::path& stem, std::string samp
   auto text = slurp(json_path);
   if (!text) return tl::unexpected(text.error());
   const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return fail(Errc::parse_error, fmt::format("{}: not JSON", json_path.string()));
+  if (j.is_discarded() || !j.is_object())
+    return fail(Errc::parse_error, fmt::format("{}: not JSON", json_path.string()));
   auto ex = json_number(j, "metadata", "excitation_nm", json_path);
   auto integration = json_number(j, "metadata", "integration_ms", json_path);
   auto noise = json_number(j, "processing", "noise_sigma", json_path);

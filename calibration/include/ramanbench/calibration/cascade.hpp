@@ -37,7 +37,7 @@ struct CascadeResult {
   Mat2 P2 = Mat2::Zero();
   Eigen::Matrix<double, 3, 9> P12 = Eigen::Matrix<double, 3, 9>::Zero();  // zero in "consider" coupling
   std::size_t updated = 0, gated = 0, ambiguous = 0;
-  double mean_nis = 0;                      // over the unambiguous shots (updated or gated)
+  double mean_nis = 0;                         // over the unambiguous shots (updated or gated)
   std::pair<double, double> nis_bounds{0, 0};  // 95 % two-sided bounds for that mean
   // Actual over assumed read-out noise, as a ratio of standard deviations, with its sigma
   // (noise_scale.hpp); 1 and 0 when the filter does not adapt its noise.

@@ -25,9 +25,8 @@ using Vec2 = Eigen::Matrix<double, k_ekf2_states, 1>;
 using Mat2 = Eigen::Matrix<double, k_ekf2_states, k_ekf2_states>;
 
 inline constexpr std::array<double, k_ekf1_states> k_ekf1_units{1e-3, 1e-3, 1e-5};
-inline constexpr std::array<double, k_ekf2_states> k_ekf2_units{1e-6, k_two_pi * 1e3, k_two_pi * 1e9, k_two_pi * 50e3,
-                                                                1.0,  1.0,            1.0,            1.0,
-                                                                1e-6};
+inline constexpr std::array<double, k_ekf2_states> k_ekf2_units{
+    1e-6, k_two_pi * 1e3, k_two_pi * 1e9, k_two_pi * 50e3, 1.0, 1.0, 1.0, 1.0, 1e-6};
 // Correlation times of the Gauss-Markov model (docs/calibration.md, "EKF2: the AI parameters"), used when gauss_markov.
 inline constexpr std::array<double, k_ekf2_states> k_ekf2_tau_s{3600, 60, 3600, 600, 10, 600, 600, 3600, 1};
 inline constexpr double k_bias_tau_s = 3600;

@@ -63,8 +63,8 @@ PathStructure make_path_structure(const PulseSequence& seq);
 
 template <class T>
 struct FringeShape {
-  T offset;   // P at dphi = +-pi/2 (the incoherent and constant parts)
-  T z_re;     // Z = sum of A_p conj(A_q) over the fringe pairs
+  T offset;  // P at dphi = +-pi/2 (the incoherent and constant parts)
+  T z_re;    // Z = sum of A_p conj(A_q) over the fringe pairs
   T z_im;
 };
 

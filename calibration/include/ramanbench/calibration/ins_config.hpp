@@ -13,9 +13,9 @@ namespace ramanbench::calibration::ins {
 
 struct InsConfig {
   // Time and mounting.
-  double imu_time_offset_s = -0.125;  // added to IMU time tags (logging latency of the source)
+  double imu_time_offset_s = -0.125;                      // added to IMU time tags (logging latency of the source)
   Eigen::Vector3d mount_euler_deg{180.0, -6.79, 185.35};  // body FRD = C * IMU, C = Euler_to_CTM(...)
-  Eigen::Vector3d imu_lever_m{0.0, 0.0, -0.65};            // from the system origin, FRD
+  Eigen::Vector3d imu_lever_m{0.0, 0.0, -0.65};           // from the system origin, FRD
   Eigen::Vector3d antenna_lever_m{0.0, -0.05, -0.65};
 
   // Sensor noise (see INS.md for how these were chosen from the static start).

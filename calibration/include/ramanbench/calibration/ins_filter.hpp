@@ -26,9 +26,9 @@ using InsVector = InsVectorN<k_ins_states>;
 using InsCovariance = InsCovarianceN<k_ins_states>;
 
 struct InsNoise {
-  double arw_rad_per_sqrt_s = 1e-3;          // angle random walk (gyro white noise PSD^0.5)
-  double vrw_m_s_per_sqrt_s = 1e-2;          // velocity random walk (accelerometer)
-  double gyro_bias_sigma_rad_s = 1e-4;       // Gauss-Markov steady-state sigma
+  double arw_rad_per_sqrt_s = 1e-3;     // angle random walk (gyro white noise PSD^0.5)
+  double vrw_m_s_per_sqrt_s = 1e-2;     // velocity random walk (accelerometer)
+  double gyro_bias_sigma_rad_s = 1e-4;  // Gauss-Markov steady-state sigma
   double accel_bias_sigma_m_s2 = 1e-2;
   double gyro_bias_tau_s = 3600.0;
   double accel_bias_tau_s = 3600.0;
@@ -42,7 +42,7 @@ struct InsNoise {
 struct ImuErrors {
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero();   // estimated by the 21-state filter only
+  Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero();  // estimated by the 21-state filter only
   Eigen::Vector3d accel_scale = Eigen::Vector3d::Zero();
 };
 
@@ -65,7 +65,7 @@ struct UpdateReport {
 struct InsFilterOptions {
   InsNoise noise;
   Eigen::Vector3d antenna_lever_b_m = Eigen::Vector3d::Zero();  // IMU to antenna, body FRD
-  double nis_gate = 0;  // reject updates with NIS above this (0: never)
+  double nis_gate = 0;                                          // reject updates with NIS above this (0: never)
 };
 
 template <int N>

@@ -34,7 +34,7 @@ struct TrajectoryRow {
 // A fix the filter did not see, with the INS antenna error against it (INS - GNSS).
 struct WithheldFix {
   double t_s = 0;
-  int outage = 0;   // index into the outage list
+  int outage = 0;      // index into the outage list
   bool fixed = false;  // Q = 1: usable as a reference
   Eigen::Vector3d pos_err_ned_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d vel_err_ned_m_s = Eigen::Vector3d::Zero();

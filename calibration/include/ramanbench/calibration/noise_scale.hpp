@@ -18,8 +18,8 @@ class NoiseScaleEstimator {
   // One shot: its innovation, H P H^T before the update, its assumed R0 and the scale used.
   void add(double innovation, double hph, double r0, double s_used);
 
-  [[nodiscard]] double scale() const { return scale_; }         // variance ratio s
-  [[nodiscard]] double scale_sigma() const;                     // of s
+  [[nodiscard]] double scale() const { return scale_; }             // variance ratio s
+  [[nodiscard]] double scale_sigma() const;                         // of s
   [[nodiscard]] double effective_shots() const { return weight_; }  // prior + data weight
   // The ratio of standard deviations, sqrt(s), with its sigma: what reports show.
   [[nodiscard]] double sigma_ratio() const;

@@ -72,6 +72,7 @@ struct ThreeAxisMonteCarlo {
 };
 Result<ThreeAxisMonteCarlo> three_axis_monte_carlo(const Trajectory& traj, const Scenario& scenario,
                                                    const ModelParams<double>& calibrated, int runs,
-                                                   double gyro_arw_rad_per_sqrt_s, double gyro_bias_walk_rad_s_per_sqrt_s);
+                                                   double gyro_arw_rad_per_sqrt_s,
+                                                   double gyro_bias_walk_rad_s_per_sqrt_s);
 
 }  // namespace ramanbench::calibration

@@ -23,7 +23,7 @@ struct ParameterReport {
   std::string name;
   Estimate estimate;
   double prior_value = 0, prior_sigma = 0;
-  bool calibrated = false;                 // its sigma fell below 90 % of the prior's
+  bool calibrated = false;  // its sigma fell below 90 % of the prior's
   // Since the first shot: when the estimate settled (within 2 sigma of its final value from
   // then on), from the estimates alone; and, with a truth, when it reached the truth (within
   // 2 sigma or 5 % of the prior's error from then on), which R.json lists under "truth".
@@ -46,8 +46,8 @@ struct SensitivityTerm {
 };
 
 struct GeometrySensitivity {
-  SensitivityTerm rate_rad_per_rad_s;      // S_Omega
-  SensitivityTerm inertial_rad;            // MZ: k T^2 (rad per m/s^2); butterfly: k T^3 / 4 (rad per m/s^3, jerk)
+  SensitivityTerm rate_rad_per_rad_s;  // S_Omega
+  SensitivityTerm inertial_rad;        // MZ: k T^2 (rad per m/s^2); butterfly: k T^3 / 4 (rad per m/s^3, jerk)
   SensitivityTerm rate_noise_rad_s_per_sqrt_hz;
 };
 

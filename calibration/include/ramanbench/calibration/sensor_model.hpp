@@ -19,7 +19,7 @@ struct SensorConfig {
   Geometry geometry = Geometry::butterfly;
   double T_s = 0.05;
   double cycle_s = 0.5;
-  double launch_velocity_mps = 0.3;  // nominal transverse (MZ Sagnac) velocity of the atoms
+  double launch_velocity_mps = 0.3;       // nominal transverse (MZ Sagnac) velocity of the atoms
   Eigen::Vector3d axis{0, 1, 0};          // rate-sensitive axis n_AI, body FRD
   Eigen::Vector3d launch_axis{0, 0, -1};  // atom launch direction, body FRD (default: up)
   Eigen::Vector3d k_axis{1, 0, 0};        // k_eff direction = axis x launch_axis
@@ -33,17 +33,17 @@ struct SensorConfig {
 template <class T>
 struct ModelParams {
   T k_eff_per_m;
-  T two_photon_detuning_rad_s;  // delta
-  T one_photon_detuning_rad_s;  // Delta
-  T rabi_frequency_rad_s;       // Omega_eff
-  T laser_phase_rad;            // phi_L offset on the commanded phase
-  T contrast;                   // C0
-  T offset;                     // P0
-  T pulse_length_error;         // eps_tau
-  T residual_acceleration_mps2; // a_k (MZ)
-  T velocity_mps;               // atom velocity across k_eff and the axis (MZ Sagnac)
-  T position_m;                 // cloud position offset along k_eff (gradient term)
-  T bias_rad_s;                 // rate bias b
+  T two_photon_detuning_rad_s;   // delta
+  T one_photon_detuning_rad_s;   // Delta
+  T rabi_frequency_rad_s;        // Omega_eff
+  T laser_phase_rad;             // phi_L offset on the commanded phase
+  T contrast;                    // C0
+  T offset;                      // P0
+  T pulse_length_error;          // eps_tau
+  T residual_acceleration_mps2;  // a_k (MZ)
+  T velocity_mps;                // atom velocity across k_eff and the axis (MZ Sagnac)
+  T position_m;                  // cloud position offset along k_eff (gradient term)
+  T bias_rad_s;                  // rate bias b
 };
 
 // What the trajectory gives one shot, averaged over its 2T (or integrated, for the kinematic
@@ -51,10 +51,10 @@ struct ModelParams {
 struct ShotInput {
   double t_s = 0;
   double commanded_phase_rad = 0;
-  double omega_ref_rad_s = 0;   // n_AI . omega over the sequence
-  double f_launch_mps2 = 0;     // n_launch . f (the butterfly's "g"), mean over the sequence
-  double f_k_mps2 = 0;          // n_k . f, mean over the sequence
-  double kinematic_m = 0;       // sum_i w_i X_k(t_i): weighted atom displacement along k_eff
+  double omega_ref_rad_s = 0;  // n_AI . omega over the sequence
+  double f_launch_mps2 = 0;    // n_launch . f (the butterfly's "g"), mean over the sequence
+  double f_k_mps2 = 0;         // n_k . f, mean over the sequence
+  double kinematic_m = 0;      // sum_i w_i X_k(t_i): weighted atom displacement along k_eff
 };
 
 class SensorModel {
@@ -101,7 +101,8 @@ class SensorModel {
   T contrast_scale(const ModelParams<T>& p) const {
     using std::exp;
     const double r = config_.intensity_ratio;
-    const T gamma_sp = k_d2_linewidth_rad_s * p.rabi_frequency_rad_s * (r + 1.0 / r) / (2.0 * p.one_photon_detuning_rad_s);
+    const T gamma_sp =
+        k_d2_linewidth_rad_s * p.rabi_frequency_rad_s * (r + 1.0 / r) / (2.0 * p.one_photon_detuning_rad_s);
     const T t_light = config_.pi2_pulse_s * (1.0 + p.pulse_length_error) * seq_.total_area_pi2();
     return p.contrast * exp(-gamma_sp * t_light);
   }
@@ -129,9 +130,18 @@ class SensorModel {
 
 template <class T, class U>
 ModelParams<T> cast_params(const ModelParams<U>& p) {
-  return {T(p.k_eff_per_m), T(p.two_photon_detuning_rad_s), T(p.one_photon_detuning_rad_s), T(p.rabi_frequency_rad_s),
-          T(p.laser_phase_rad), T(p.contrast), T(p.offset), T(p.pulse_length_error), T(p.residual_acceleration_mps2),
-          T(p.velocity_mps), T(p.position_m), T(p.bias_rad_s)};
+  return {T(p.k_eff_per_m),
+          T(p.two_photon_detuning_rad_s),
+          T(p.one_photon_detuning_rad_s),
+          T(p.rabi_frequency_rad_s),
+          T(p.laser_phase_rad),
+          T(p.contrast),
+          T(p.offset),
+          T(p.pulse_length_error),
+          T(p.residual_acceleration_mps2),
+          T(p.velocity_mps),
+          T(p.position_m),
+          T(p.bias_rad_s)};
 }
 
 }  // namespace ramanbench::calibration

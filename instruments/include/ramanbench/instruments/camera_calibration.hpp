@@ -15,8 +15,8 @@
 namespace ramanbench::instruments {
 
 struct CameraBand {
-  int rows = 1;             // rows summed per column
-  int first_row = 0;        // straight band: rows first_row .. first_row + rows - 1
+  int rows = 1;       // rows summed per column
+  int first_row = 0;  // straight band: rows first_row .. first_row + rows - 1
   // Curved or tilted band: its centre row as a polynomial in column (lowest order first); when
   // set, the band follows it with sub-pixel (linearly interpolated) vertical shifts.
   std::vector<double> centre_row_coeffs;
@@ -31,8 +31,8 @@ struct CameraBand {
 
 struct CameraCalibration {
   std::string name = "camera spectrometer";
-  std::string device;          // "/dev/video0" or "0"; empty for files
-  int width = 0;               // expected frame size; 0 = whatever the first frame has
+  std::string device;  // "/dev/video0" or "0"; empty for files
+  int width = 0;       // expected frame size; 0 = whatever the first frame has
   int height = 0;
   std::string pixel_format = "YUYV";
   double fps = 0;
@@ -42,10 +42,10 @@ struct CameraCalibration {
   CameraBand band;
   std::vector<double> wavelength_coeffs;  // pixel -> nm, lowest order first (after the flip)
   std::optional<double> excitation_nm;
-  std::optional<double> response_gamma;   // linear = max * (value / max)^gamma; absent = qualitative
-  std::filesystem::path dark_frames;      // pattern or file, relative to the calibration file
+  std::optional<double> response_gamma;  // linear = max * (value / max)^gamma; absent = qualitative
+  std::filesystem::path dark_frames;     // pattern or file, relative to the calibration file
   int dark_frame_count = 8;
-  std::filesystem::path source;           // the file it was read from ("" when built in code)
+  std::filesystem::path source;  // the file it was read from ("" when built in code)
 };
 
 Result<CameraCalibration> parse_camera_calibration(std::string_view toml_text, const std::string& source_name,

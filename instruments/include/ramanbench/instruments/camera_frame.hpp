@@ -30,11 +30,13 @@ struct CameraImage {
   }
   [[nodiscard]] std::uint16_t& at(int x, int y, int c = 0) {
     return samples[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) *
-                       static_cast<std::size_t>(channels) + static_cast<std::size_t>(c)];
+                       static_cast<std::size_t>(channels) +
+                   static_cast<std::size_t>(c)];
   }
   [[nodiscard]] std::uint16_t at(int x, int y, int c = 0) const {
     return samples[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) *
-                       static_cast<std::size_t>(channels) + static_cast<std::size_t>(c)];
+                       static_cast<std::size_t>(channels) +
+                   static_cast<std::size_t>(c)];
   }
   static CameraImage blank(int width, int height, int channels = 1, int bit_depth = 8);
 };
@@ -69,7 +71,7 @@ class FrameSource {
 };
 
 struct VideoCaptureOptions {
-  int width = 0;   // 0 = leave the driver's default
+  int width = 0;  // 0 = leave the driver's default
   int height = 0;
   double fps = 0;
   std::string pixel_format = "YUYV";  // FOURCC requested from V4L2 cameras; "" = driver default
@@ -89,6 +91,7 @@ Result<CameraImage> read_camera_image(const std::filesystem::path& path);
 Result<void> write_camera_image(const std::filesystem::path& path, const CameraImage& image);
 // 8-bit frames as a lossless FFV1 video (.avi/.mkv) through cv::VideoWriter, for tests and
 // recordings; Errc::unsupported when this OpenCV build has no encoder for it.
-Result<void> write_camera_video(const std::filesystem::path& path, std::span<const CameraImage> frames, double fps = 10);
+Result<void> write_camera_video(const std::filesystem::path& path, std::span<const CameraImage> frames,
+                                double fps = 10);
 
 }  // namespace ramanbench::instruments

@@ -24,21 +24,21 @@ struct SimCameraOptics {
   int width = 1280;
   int height = 240;
   std::vector<double> wavelength_coeffs = {792.0, 0.19, -1.2e-5};  // true pixel -> nm
-  std::vector<double> centre_row_coeffs = {120.0};  // true band centre row vs column
-  double line_tilt = 0;    // columns per row from the band centre (slit image tilt)
-  double line_smile = 0;   // columns per row^2
-  double band_sigma_rows = 4.0;  // Gaussian height of the slit image
-  double gamma = 2.2;      // encoding: value = max * (linear / max)^(1/gamma)
-  double black_level = 6;  // linear counts of an unlit pixel
-  double read_noise = 1.2; // linear counts
+  std::vector<double> centre_row_coeffs = {120.0};                 // true band centre row vs column
+  double line_tilt = 0;                 // columns per row from the band centre (slit image tilt)
+  double line_smile = 0;                // columns per row^2
+  double band_sigma_rows = 4.0;         // Gaussian height of the slit image
+  double gamma = 2.2;                   // encoding: value = max * (linear / max)^(1/gamma)
+  double black_level = 6;               // linear counts of an unlit pixel
+  double read_noise = 1.2;              // linear counts
   double counts_per_electron = 0.0025;  // linear 8-bit counts per photo-electron (sets shot noise)
 };
 
 struct SimCameraScene {
   SampleModel sample;
-  LaserIlluminationFn laser;                  // empty = dark
-  std::vector<spectra::EmissionLine> lamp;    // a lamp instead of the sample (calibration)
-  double lamp_counts_per_ms = 0.6;            // linear peak counts per ms of the strongest line
+  LaserIlluminationFn laser;                // empty = dark
+  std::vector<spectra::EmissionLine> lamp;  // a lamp instead of the sample (calibration)
+  double lamp_counts_per_ms = 0.6;          // linear peak counts per ms of the strongest line
   double lamp_fwhm_px = 2.6;
 };
 

@@ -109,7 +109,7 @@ Result<std::unique_ptr<CameraSpectrometer>> open_camera_spectrometer(std::string
 
 struct CameraWavelengthFit {
   spectra::WavelengthCalibration fit;
-  std::vector<double> band;  // the lamp band the lines were found in (dark subtracted)
+  std::vector<double> band;   // the lamp band the lines were found in (dark subtracted)
   CameraCalibration updated;  // the input calibration with the fitted coefficients
 };
 

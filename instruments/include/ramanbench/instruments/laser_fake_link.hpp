@@ -16,13 +16,13 @@
 namespace ramanbench::instruments {
 
 struct FakeLinkFaults {
-  int timeouts = 0;                 // next N transactions time out before reaching the device
-  int timeouts_after_write = 0;     // next N writes reach the device, but the reply is lost
-  int bad_data = 0;                 // next N transactions answer garbage (EMBBADDATA)
+  int timeouts = 0;                        // next N transactions time out before reaching the device
+  int timeouts_after_write = 0;            // next N writes reach the device, but the reply is lost
+  int bad_data = 0;                        // next N transactions answer garbage (EMBBADDATA)
   std::optional<ModbusFailure> exception;  // next transaction answers this exception
-  int exceptions = 0;               // ... this many times
-  bool link_down = false;           // every call fails: link lost; connect refused
-  int dropped_emission_writes = 0;  // next N EMISSION_ENABLE writes are acknowledged but not applied
+  int exceptions = 0;                      // ... this many times
+  bool link_down = false;                  // every call fails: link lost; connect refused
+  int dropped_emission_writes = 0;         // next N EMISSION_ENABLE writes are acknowledged but not applied
 };
 
 struct FakeLaserLink {

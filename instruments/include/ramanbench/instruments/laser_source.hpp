@@ -30,14 +30,14 @@ inline constexpr std::uint16_t internal = 1u << 15;
 std::string describe_faults(std::uint16_t bits);  // "interlock,watchdog" or "none"
 
 struct LaserIdentity {
-  std::string model;             // profile's device name
-  std::string firmware;          // "1.2" or "" when the device does not report it
-  int map_version = 0;           // RBL-1 MAP_VERSION, 0 when absent
+  std::string model;     // profile's device name
+  std::string firmware;  // "1.2" or "" when the device does not report it
+  int map_version = 0;   // RBL-1 MAP_VERSION, 0 when absent
   double max_power_mw = 0.0;
-  double tune_min_nm = 0.0;      // min == max: fixed-wavelength laser
+  double tune_min_nm = 0.0;  // min == max: fixed-wavelength laser
   double tune_max_nm = 0.0;
-  bool has_watchdog = false;     // false: "no device watchdog" (host-side only)
-  bool has_interlock = false;    // false: "interlock not readable"
+  bool has_watchdog = false;   // false: "no device watchdog" (host-side only)
+  bool has_interlock = false;  // false: "interlock not readable"
 };
 
 struct LaserStatus {
@@ -51,7 +51,8 @@ struct LaserStatus {
   bool diode_current_on = false;
   bool tec_stable = false;
   std::uint16_t fault_bits = 0;
-  std::chrono::steady_clock::time_point read_at{};  // when the status request was sent: the state is at least this recent
+  std::chrono::steady_clock::time_point
+      read_at{};  // when the status request was sent: the state is at least this recent
 };
 
 class LaserSource {

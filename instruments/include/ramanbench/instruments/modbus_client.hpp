@@ -16,13 +16,13 @@ namespace ramanbench::instruments {
 
 // What went wrong in one transaction, classified for the failure policy.
 enum class ModbusFailure : std::uint8_t {
-  timeout,          // ETIMEDOUT: effect unknown
-  bad_data,         // EMBBADDATA / EMBBADCRC / EMBMDATA...: stream out of step
-  link_lost,        // ECONNRESET, EPIPE, ECONNREFUSED, EIO, not connected
-  illegal_function, // exception 01
-  illegal_address,  // exception 02
-  illegal_value,    // exception 03
-  device_failure,   // exceptions 04..11
+  timeout,           // ETIMEDOUT: effect unknown
+  bad_data,          // EMBBADDATA / EMBBADCRC / EMBMDATA...: stream out of step
+  link_lost,         // ECONNRESET, EPIPE, ECONNREFUSED, EIO, not connected
+  illegal_function,  // exception 01
+  illegal_address,   // exception 02
+  illegal_value,     // exception 03
+  device_failure,    // exceptions 04..11
   other,
 };
 std::string_view to_string(ModbusFailure f);
@@ -56,7 +56,7 @@ class ModbusClient {
   virtual ModbusResult<std::vector<std::uint16_t>> read_holding(int addr, int count) = 0;
   virtual ModbusResult<std::vector<std::uint16_t>> read_input(int addr, int count) = 0;
   virtual ModbusResult<void> write_coil(int addr, bool value) = 0;
-  virtual ModbusResult<void> write_register(int addr, std::uint16_t value) = 0;  // FC06
+  virtual ModbusResult<void> write_register(int addr, std::uint16_t value) = 0;                     // FC06
   virtual ModbusResult<void> write_registers(int addr, std::span<const std::uint16_t> values) = 0;  // FC16
 };
 

@@ -26,8 +26,9 @@ struct ModbusLaserOptions {
   std::optional<std::chrono::milliseconds> watchdog_timeout;  // written at connect (laser off only)
   std::optional<std::chrono::milliseconds> warmup;            // written at connect
   int max_consecutive_timeouts = 3;                           // then the link counts as lost
-  std::vector<std::chrono::milliseconds> reconnect_backoff{std::chrono::milliseconds(500), std::chrono::milliseconds(1000),
-                                                           std::chrono::milliseconds(2000), std::chrono::milliseconds(5000)};
+  std::vector<std::chrono::milliseconds> reconnect_backoff{
+      std::chrono::milliseconds(500), std::chrono::milliseconds(1000), std::chrono::milliseconds(2000),
+      std::chrono::milliseconds(5000)};
   int emission_attempts = 3;  // read-back verification retries (docs/protocols.md, "Driver-side laser safety")
   std::chrono::milliseconds rtu_flush_wait{300};  // >= one maximum RTU frame time at the line rate
 };

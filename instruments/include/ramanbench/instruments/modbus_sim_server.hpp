@@ -24,7 +24,17 @@ namespace ramanbench::instruments {
 //   interlock-open | interlock-close | overtemp | overtemp-clear | hang | resume | late=MS |
 //   drop (close client links; RTU: remove the pty = unplug) | exit (stop serving; the CLI exits at once)
 struct SimFault {
-  enum class Kind : std::uint8_t { interlock_open, interlock_close, overtemp, overtemp_clear, hang, resume, late, drop, exit };
+  enum class Kind : std::uint8_t {
+    interlock_open,
+    interlock_close,
+    overtemp,
+    overtemp_clear,
+    hang,
+    resume,
+    late,
+    drop,
+    exit
+  };
   Kind kind = Kind::hang;
   std::chrono::milliseconds late{0};
   std::chrono::milliseconds after{0};

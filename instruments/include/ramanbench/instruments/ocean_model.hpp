@@ -39,7 +39,7 @@ struct OceanModel {
   std::uint8_t spectrum_ep_full_speed = 0x81;
   std::optional<std::uint8_t> split_first_ep;  // USB4000: the first bytes come from 0x86
   std::size_t split_first_bytes = 0;
-  std::uint32_t integration_unit_us = 1;       // the sent value is us / unit
+  std::uint32_t integration_unit_us = 1;  // the sent value is us / unit
   Microseconds min_integration{0};
   Microseconds max_integration{0};
   std::uint16_t max_count = 65535;

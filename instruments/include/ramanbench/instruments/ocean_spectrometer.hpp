@@ -12,8 +12,8 @@ namespace ramanbench::instruments {
 // Opens the device: initialise, status (link speed -> spectrum endpoint), EEPROM (serial,
 // wavelength and nonlinearity coefficients, saturation). Fails on a model not in the table.
 struct OceanOpenOptions {
-  std::chrono::milliseconds init_wait{100};     // the host waits after 0x01 (0 for simulators)
-  std::chrono::milliseconds drain_timeout{5};   // per endpoint, when draining stale data on open
+  std::chrono::milliseconds init_wait{100};        // the host waits after 0x01 (0 for simulators)
+  std::chrono::milliseconds drain_timeout{5};      // per endpoint, when draining stale data on open
   std::chrono::milliseconds timeout_margin{1000};  // read timeout = integration + this
 };
 Result<std::unique_ptr<Spectrometer>> open_ocean_spectrometer(UsbOpener opener, const OceanOpenOptions& options = {});

@@ -38,14 +38,14 @@ struct PowerMeterIdentity {
   std::string firmware;  // USB bcdDevice: the protocol has no firmware query
   std::uint16_t vendor_id = 0;
   std::uint16_t product_id = 0;
-  std::string uri;       // how it was opened, for messages and metadata
+  std::string uri;  // how it was opened, for messages and metadata
 };
 
 struct PowerReading {
-  double power_mw = 0;   // 10^(dBm/10)
-  double power_dbm = 0;  // as the device sent it
-  Clock::TimePoint at{};          // when the reply arrived (the meter's clock)
-  std::string timestamp_utc;      // the same moment, ISO 8601
+  double power_mw = 0;        // 10^(dBm/10)
+  double power_dbm = 0;       // as the device sent it
+  Clock::TimePoint at{};      // when the reply arrived (the meter's clock)
+  std::string timestamp_utc;  // the same moment, ISO 8601
 };
 
 class PowerMeter {
@@ -91,8 +91,8 @@ struct SimPowerMeterOptions {
 class TraceSink;
 
 struct PowerMeterOpenOptions {
-  LaserIlluminationFn laser;  // the laser a simulated sensor follows (overrides ?laser=)
-  std::shared_ptr<Clock> clock;  // default: the steady clock; a ManualClock runs on virtual time
+  LaserIlluminationFn laser;             // the laser a simulated sensor follows (overrides ?laser=)
+  std::shared_ptr<Clock> clock;          // default: the steady clock; a ManualClock runs on virtual time
   std::shared_ptr<TraceSink> usb_trace;  // every HID report written here (usb_trace.hpp)
 };
 

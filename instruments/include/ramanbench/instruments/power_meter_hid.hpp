@@ -20,10 +20,10 @@ namespace ramanbench::instruments {
 struct PwrSenOptions {
   std::string uri;  // for messages and the identity
   PowerMeterProfile profile = PowerMeterProfile::optical;
-  HidTimeout reply_timeout{1000};          // low-noise conversions take ~100 ms; generous margin
+  HidTimeout reply_timeout{1000};  // low-noise conversions take ~100 ms; generous margin
   Clock::Duration poll_interval = std::chrono::milliseconds(200);  // 5 Hz [D]
-  std::shared_ptr<Clock> clock;            // default: the steady clock
-  int drain_limit = 16;                    // stale reports discarded before each request
+  std::shared_ptr<Clock> clock;                                    // default: the steady clock
+  int drain_limit = 16;                                            // stale reports discarded before each request
 };
 
 // Opens the transport, drains stale reports, reads model and serial, sets low-noise mode.

@@ -11,7 +11,7 @@
 namespace ramanbench::instruments {
 
 struct PowerRegulationOptions {
-  double target_mw = 0;             // wanted power at the sample
+  double target_mw = 0;              // wanted power at the sample
   double tolerance_fraction = 0.02;  // done when |measured - target| <= tolerance x target
   int max_steps = 8;                 // setpoint changes before giving up
   int readings_per_step = 3;         // averaged after each change (the meter is noisy)
@@ -36,6 +36,7 @@ struct PowerRegulationResult {
 // no convergence within max_steps; a failing set or read is passed through.
 Result<PowerRegulationResult> regulate_power_at_sample(const std::function<Result<void>(double)>& set_setpoint_mw,
                                                        const std::function<Result<double>()>& read_power_mw,
-                                                       double initial_setpoint_mw, const PowerRegulationOptions& options);
+                                                       double initial_setpoint_mw,
+                                                       const PowerRegulationOptions& options);
 
 }  // namespace ramanbench::instruments

@@ -25,32 +25,32 @@ std::string_view to_string(RegisterKind k);  // "coil", "HR", "IR", "DI"
 struct SignalMap {
   std::string name;  // logical name: "state", "power_setpoint", ...
   RegisterKind kind = RegisterKind::holding;
-  int fc = 3;        // as written in the profile (write function for coils and holding registers)
-  int addr = 0;      // zero-based PDU address
+  int fc = 3;    // as written in the profile (write function for coils and holding registers)
+  int addr = 0;  // zero-based PDU address
   ValueType type = ValueType::u16;
-  bool high_word_first = true;  // 32-bit values
-  double scale = 1.0;           // physical = raw * scale
-  std::string unit;             // "mW", "nm", "C", "ms", "percent", "" (counts, enums, bits)
-  std::optional<int> bit;       // a boolean taken from one bit of a register
-  std::optional<int> equals;    // a boolean that is true when the register equals this value
-  std::map<int, LaserState> states;          // `enum` of the state signal
+  bool high_word_first = true;                        // 32-bit values
+  double scale = 1.0;                                 // physical = raw * scale
+  std::string unit;                                   // "mW", "nm", "C", "ms", "percent", "" (counts, enums, bits)
+  std::optional<int> bit;                             // a boolean taken from one bit of a register
+  std::optional<int> equals;                          // a boolean that is true when the register equals this value
+  std::map<int, LaserState> states;                   // `enum` of the state signal
   std::map<std::uint16_t, std::uint16_t> fault_bits;  // device mask -> laser_fault bits (empty: RBL-1 bits as is)
-  std::map<int, std::uint16_t> fault_enum;   // device fault code -> laser_fault bits (`fault_enum`)
+  std::map<int, std::uint16_t> fault_enum;            // device fault code -> laser_fault bits (`fault_enum`)
 
   [[nodiscard]] int words() const { return type == ValueType::u32 || type == ValueType::i32 ? 2 : 1; }
   [[nodiscard]] std::string where() const;  // "IR 7 (faults)"
 };
 
 struct DeviceProfile {
-  std::string id;        // file stem: "ramanbench-laser"
-  std::string name;      // [device] name
-  std::string source;    // file it came from, for messages
-  std::string transport; // "tcp", "rtu" or "any"
+  std::string id;         // file stem: "ramanbench-laser"
+  std::string name;       // [device] name
+  std::string source;     // file it came from, for messages
+  std::string transport;  // "tcp", "rtu" or "any"
   int unit_id = 1;
   std::chrono::milliseconds min_poll{0};
-  bool has_watchdog = false;  // [device] watchdog = "register"
-  std::optional<int> map_version;  // refuse a device reporting another MAP_VERSION
-  bool armed_when_off = false;     // devices without an ARMED state: OFF with no fault counts as armed
+  bool has_watchdog = false;            // [device] watchdog = "register"
+  std::optional<int> map_version;       // refuse a device reporting another MAP_VERSION
+  bool armed_when_off = false;          // devices without an ARMED state: OFF with no fault counts as armed
   std::optional<double> wavelength_nm;  // fixed wavelength from the profile (devices that do not report it)
   std::map<std::string, SignalMap, std::less<>> signals;
 

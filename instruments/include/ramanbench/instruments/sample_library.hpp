@@ -26,8 +26,8 @@ struct RamanBand {
 struct SampleModel {
   std::string name;
   std::vector<RamanBand> bands;
-  double raman_strength = 1;        // counts per ms per mW at the tallest band, 785 nm, QE 1
-  double fluorescence_strength = 0; // relative to raman_strength, at 532 nm excitation
+  double raman_strength = 1;         // counts per ms per mW at the tallest band, 785 nm, QE 1
+  double fluorescence_strength = 0;  // relative to raman_strength, at 532 nm excitation
 };
 
 // polystyrene, cyclohexane, silicon, rb-film (also "rb"; the paper's bands, some only at long
@@ -43,13 +43,13 @@ enum class DetectorMaterial { silicon, ingaas };
 
 struct DetectorModel {
   DetectorMaterial material = DetectorMaterial::silicon;
-  double bias_counts = 1000;         // electronic offset
-  double dark_counts_per_ms = 0.8;   // at 25 degC
-  double dark_doubling_c = 6.5;      // dark current doubles every this many degC
+  double bias_counts = 1000;        // electronic offset
+  double dark_counts_per_ms = 0.8;  // at 25 degC
+  double dark_doubling_c = 6.5;     // dark current doubles every this many degC
   double read_noise_counts = 6;
   double gain_counts_per_electron = 0.5;
-  double max_count = 65535;          // ADC full scale (saturation)
-  double cosmic_rate_per_s = 0.3;    // spikes per second of exposure
+  double max_count = 65535;        // ADC full scale (saturation)
+  double cosmic_rate_per_s = 0.3;  // spikes per second of exposure
 };
 
 // Silicon detector quantum efficiency, 0..1, broad maximum near 600 nm, gone past 1100 nm.

@@ -31,23 +31,23 @@ inline constexpr std::uint8_t k_request_spectrum = 0x09;  // "<B"
 inline constexpr std::uint8_t k_trigger_mode = 0x0A;      // "<BH"
 inline constexpr std::uint8_t k_status = 0xFE;            // "<B": 16-byte reply
 inline constexpr std::uint8_t k_ep_out = 0x01;
-inline constexpr std::uint8_t k_ep_low_speed_in = 0x81;   // replies; spectra on a full-speed link
+inline constexpr std::uint8_t k_ep_low_speed_in = 0x81;  // replies; spectra on a full-speed link
 inline constexpr std::uint8_t k_ep_high_speed_in = 0x82;
 inline constexpr std::uint8_t k_ep_high_speed_alt = 0x86;
-inline constexpr std::uint8_t k_sync = 0x69;              // the last byte of every spectrum
+inline constexpr std::uint8_t k_sync = 0x69;  // the last byte of every spectrum
 
-inline constexpr std::size_t k_slots = 20;          // the dump holds slots 0..19
-inline constexpr std::size_t k_slot_data = 15;      // MAX_EEPROM_SLOT_DATA_LENGTH
-inline constexpr std::size_t k_reply_bytes = 17;    // the 2-byte request echoed, then the slot
+inline constexpr std::size_t k_slots = 20;                            // the dump holds slots 0..19
+inline constexpr std::size_t k_slot_data = 15;                        // MAX_EEPROM_SLOT_DATA_LENGTH
+inline constexpr std::size_t k_reply_bytes = 17;                      // the 2-byte request echoed, then the slot
 inline constexpr std::size_t k_dump_bytes = k_slots * k_reply_bytes;  // 340
-inline constexpr int k_saturation_slot = 17;        // binary u16 LE at slot bytes 4..5
+inline constexpr int k_saturation_slot = 17;                          // binary u16 LE at slot bytes 4..5
 
 // What differs between the two models (pyseabreeze devices.py).
 struct Variant {
-  std::string_view uri_name;     // "usb2000plus", "usb4000"
-  std::string_view product;      // USB product string
+  std::string_view uri_name;  // "usb2000plus", "usb4000"
+  std::string_view product;   // USB product string
   std::uint16_t product_id = 0;
-  std::size_t pixels = 0;        // transferred per spectrum (the sync byte follows)
+  std::size_t pixels = 0;           // transferred per spectrum (the sync byte follows)
   std::size_t alt_first_bytes = 0;  // high speed: this many first bytes come on 0x86 (USB4000)
   std::uint32_t min_integration_us = 0;
   std::uint32_t max_integration_us = 0;

@@ -53,10 +53,10 @@ class ManualSimClock final : public SimSpectroClock {
 struct SimFaults {
   int stall_next_controls = 0;
   int stall_next_bulk_ins = 0;
-  int drop_next_frames = 0;       // never delivered: the host times out
-  int short_next_frames = 0;      // half a frame
-  int bad_sync_next_frames = 0;   // last byte not 0x69
-  bool eeprom_text_garbage = false;  // wavelength slot 1 reads "12x.5"
+  int drop_next_frames = 0;                         // never delivered: the host times out
+  int short_next_frames = 0;                        // half a frame
+  int bad_sync_next_frames = 0;                     // last byte not 0x69
+  bool eeprom_text_garbage = false;                 // wavelength slot 1 reads "12x.5"
   std::optional<std::size_t> pixel_count_override;  // frames / EEPROM disagree with the model
 };
 
@@ -179,7 +179,7 @@ class SimWasatchDevice final : public SimUsbDevice {
   [[nodiscard]] bool laser_firing();
   [[nodiscard]] std::uint32_t integration_ms();
   [[nodiscard]] double emitted_power_mw();
-  void set_drop_laser_commands(int n);  // the unit misses the next N laser-enable commands
+  void set_drop_laser_commands(int n);       // the unit misses the next N laser-enable commands
   void set_external_trigger(bool external);  // as a unit left so by another program
   [[nodiscard]] bool locked_up();
   [[nodiscard]] float detector_gain();
@@ -238,8 +238,8 @@ struct SimUnitOptions {
 
 // The simulated devices of the URIs: "usb2000plus", "usb4000", "wasatch-785".
 Result<std::shared_ptr<SimUsbDevice>> make_sim_spectrometer_device(std::string_view model, SimScene scene,
-                                                                    std::shared_ptr<SimSpectroClock> clock,
-                                                                    const SimUnitOptions& unit = {});
+                                                                   std::shared_ptr<SimSpectroClock> clock,
+                                                                   const SimUnitOptions& unit = {});
 // The serial a simulated unit reports when the URI names none: model prefix and index.
 std::string default_sim_serial(std::string_view model, int index);
 // Default laser each simulated model's bench uses when no laser is coupled.

@@ -29,7 +29,7 @@ inline constexpr std::uint16_t k_pid_arm = 0x4000;
 // FeatureIdentificationDevice.py opcodes (bRequest).
 namespace op {
 inline constexpr std::uint8_t acquire = 0xAD;
-inline constexpr std::uint8_t set_integration_ms = 0xB2;   // wValue bits 0-15, wIndex bits 16-23
+inline constexpr std::uint8_t set_integration_ms = 0xB2;  // wValue bits 0-15, wIndex bits 16-23
 inline constexpr std::uint8_t get_integration_ms = 0xBF;
 inline constexpr std::uint8_t set_detector_offset = 0xB6;  // s16
 inline constexpr std::uint8_t set_detector_gain = 0xB7;    // "FunkyFloat": MSB integer, LSB 1/256ths
@@ -40,19 +40,19 @@ inline constexpr std::uint8_t get_fpga = 0xB4;
 inline constexpr std::uint8_t set_laser_enable = 0xBE;
 inline constexpr std::uint8_t get_laser_enable = 0xE2;
 inline constexpr std::uint8_t set_mod_enable = 0xBD;
-inline constexpr std::uint8_t set_mod_period_us = 0xC7;    // 40 bit: wValue, wIndex, data[0]
+inline constexpr std::uint8_t set_mod_period_us = 0xC7;  // 40 bit: wValue, wIndex, data[0]
 inline constexpr std::uint8_t set_mod_width_us = 0xDB;
 inline constexpr std::uint8_t set_mod_delay_us = 0xC6;
 inline constexpr std::uint8_t set_mod_duration = 0xB9;
 inline constexpr std::uint8_t set_high_gain = 0xEB;
-inline constexpr std::uint8_t set_trigger_source = 0xD2;   // 0 internal, 1 external
+inline constexpr std::uint8_t set_trigger_source = 0xD2;  // 0 internal, 1 external
 inline constexpr std::uint8_t get_trigger_source = 0xD3;
 inline constexpr std::uint8_t set_tec_enable = 0xD6;
-inline constexpr std::uint8_t get_detector_temp = 0xD7;    // big-endian 12-bit ADC
-inline constexpr std::uint8_t set_tec_setpoint = 0xD8;     // 12-bit DAC
+inline constexpr std::uint8_t get_detector_temp = 0xD7;  // big-endian 12-bit ADC
+inline constexpr std::uint8_t set_tec_setpoint = 0xD8;   // 12-bit DAC
 inline constexpr std::uint8_t can_laser_fire = 0xEF;
-inline constexpr std::uint8_t upper = 0xFF;                // second tier, sub-opcode in wValue
-inline constexpr std::uint16_t upper_read_eeprom = 0x01;   // wIndex = page, 64 bytes
+inline constexpr std::uint8_t upper = 0xFF;               // second tier, sub-opcode in wValue
+inline constexpr std::uint16_t upper_read_eeprom = 0x01;  // wIndex = page, 64 bytes
 inline constexpr std::uint16_t upper_laser_firing = 0x0D;
 inline constexpr std::uint16_t upper_get_watchdog = 0x17;
 inline constexpr std::uint16_t upper_set_watchdog = 0x18;

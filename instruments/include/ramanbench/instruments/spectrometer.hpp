@@ -22,8 +22,8 @@ namespace ramanbench::instruments {
 using Microseconds = std::chrono::microseconds;
 
 struct SpectrometerIdentity {
-  std::string vendor;    // "Ocean Optics", "Wasatch Photonics", "simulated ..."
-  std::string model;     // "USB2000+", "WP-785"
+  std::string vendor;  // "Ocean Optics", "Wasatch Photonics", "simulated ..."
+  std::string model;   // "USB2000+", "WP-785"
   std::string serial;
   std::string firmware;
   std::uint16_t vendor_id = 0;
@@ -46,19 +46,20 @@ using LaserIlluminationFn = std::function<LaserIllumination()>;
 
 // One exposure (or the average of several), raw counts always kept.
 struct SpectrumFrame {
-  std::vector<std::uint16_t> raw;        // the last raw frame as the device sent it
-  std::vector<double> counts;            // averaged, then the corrections that were asked for
+  std::vector<std::uint16_t> raw;  // the last raw frame as the device sent it
+  std::vector<double> counts;      // averaged, then the corrections that were asked for
   Microseconds integration{0};
   int averaged = 1;
-  std::uint64_t settings_generation = 0; // frames from an older generation are never returned
-  std::size_t saturated_pixels = 0;      // pixels at or above the saturation level
-  std::vector<std::string> processing;   // corrections applied, in order
+  std::uint64_t settings_generation = 0;  // frames from an older generation are never returned
+  std::size_t saturated_pixels = 0;       // pixels at or above the saturation level
+  std::vector<std::string> processing;    // corrections applied, in order
   std::string timestamp_utc;
 };
 
 struct AcquireOptions {
   bool electric_dark = false;  // subtract the mean of the optically masked pixels
-  bool nonlinearity = false;   // divide by the EEPROM polynomial (after the dark; docs/protocols.md, "Ocean frames and corrections")
+  bool nonlinearity =
+      false;  // divide by the EEPROM polynomial (after the dark; docs/protocols.md, "Ocean frames and corrections")
 };
 
 enum class InterlockState { closed_may_fire, open, not_readable };
@@ -124,8 +125,8 @@ spectra::Spectrum to_spectrum(const Spectrometer& device, const SpectrumFrame& f
 class TraceSink;
 
 struct SpectrometerOpenOptions {
-  LaserIlluminationFn laser;  // couples a simulator to an external laser (overrides ?laser=)
-  bool virtual_time = false;  // simulators only: exposures take no wall-clock time
+  LaserIlluminationFn laser;             // couples a simulator to an external laser (overrides ?laser=)
+  bool virtual_time = false;             // simulators only: exposures take no wall-clock time
   std::shared_ptr<TraceSink> usb_trace;  // every USB transfer written here (usb_trace.hpp)
 };
 
@@ -133,6 +134,7 @@ struct SpectrometerOpenOptions {
 // sim:usb4000, sim:wasatch-785 with ?sample=NAME and &laser=NM:MW | off.
 // Camera spectrometers: camera://0, camera:///dev/video0, camera-file://PATTERN (each with
 // ?calibration=FILE) and sim:camera (camera_spectrometer.hpp).
-Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view uri, const SpectrometerOpenOptions& options = {});
+Result<std::unique_ptr<Spectrometer>> open_spectrometer(std::string_view uri,
+                                                        const SpectrometerOpenOptions& options = {});
 
 }  // namespace ramanbench::instruments

@@ -44,12 +44,12 @@ struct TraceBytes {
 struct TraceRecord {
   double t_us = 0;
   TraceKind kind = TraceKind::bulk_out;
-  ControlSetup setup;           // ctrl_*
-  std::uint8_t endpoint = 0;    // bulk_*
-  std::size_t length = 0;       // wLength / bytes sent / buffer asked for
-  TraceBytes data;              // what went out, or what came back
+  ControlSetup setup;         // ctrl_*
+  std::uint8_t endpoint = 0;  // bulk_*
+  std::size_t length = 0;     // wLength / bytes sent / buffer asked for
+  TraceBytes data;            // what went out, or what came back
   std::string status = "ok";
-  int line = 0;                 // in the file it was read from
+  int line = 0;  // in the file it was read from
 };
 
 std::string format_trace_bytes(const TraceBytes& b);
@@ -77,9 +77,11 @@ class TraceSink {
 };
 
 // Transports that pass every transfer on and write it to the sink.
-std::unique_ptr<UsbTransport> make_tracing_transport(std::unique_ptr<UsbTransport> inner, std::shared_ptr<TraceSink> sink);
+std::unique_ptr<UsbTransport> make_tracing_transport(std::unique_ptr<UsbTransport> inner,
+                                                     std::shared_ptr<TraceSink> sink);
 UsbOpener tracing_opener(UsbOpener inner, std::shared_ptr<TraceSink> sink);
-std::unique_ptr<HidTransport> make_tracing_hid_transport(std::unique_ptr<HidTransport> inner, std::shared_ptr<TraceSink> sink);
+std::unique_ptr<HidTransport> make_tracing_hid_transport(std::unique_ptr<HidTransport> inner,
+                                                         std::shared_ptr<TraceSink> sink);
 HidOpener tracing_hid_opener(HidOpener inner, std::shared_ptr<TraceSink> sink);
 
 // The conversation a driver must hold, record by record: each transfer it makes is checked
@@ -104,7 +106,8 @@ class ReplayState {
   std::optional<std::string> mismatch_;
 };
 
-std::unique_ptr<UsbTransport> make_replay_transport(std::shared_ptr<ReplayState> state, UsbDeviceDescription description);
+std::unique_ptr<UsbTransport> make_replay_transport(std::shared_ptr<ReplayState> state,
+                                                    UsbDeviceDescription description);
 UsbOpener replay_opener(std::shared_ptr<ReplayState> state, UsbDeviceDescription description);
 std::unique_ptr<HidTransport> make_replay_hid_transport(std::shared_ptr<ReplayState> state, HidDeviceInfo description);
 HidOpener replay_hid_opener(std::shared_ptr<ReplayState> state, HidDeviceInfo description);

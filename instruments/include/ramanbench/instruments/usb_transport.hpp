@@ -51,8 +51,8 @@ struct UsbEndpointInfo {
 struct UsbDeviceDescription {
   std::uint16_t vendor_id = 0;
   std::uint16_t product_id = 0;
-  std::string serial;                 // from the string descriptor, empty when absent
-  int speed_mbps = 0;                 // 12 full speed, 480 high speed
+  std::string serial;  // from the string descriptor, empty when absent
+  int speed_mbps = 0;  // 12 full speed, 480 high speed
   std::vector<UsbEndpointInfo> endpoints;
   int bus = 0;
   int address = 0;
@@ -70,8 +70,7 @@ class UsbTransport {
                                             UsbTimeout timeout) = 0;
   virtual UsbResult<std::size_t> bulk_out(std::uint8_t endpoint, std::span<const std::uint8_t> data,
                                           UsbTimeout timeout) = 0;
-  virtual UsbResult<std::size_t> bulk_in(std::uint8_t endpoint, std::span<std::uint8_t> buffer,
-                                         UsbTimeout timeout) = 0;
+  virtual UsbResult<std::size_t> bulk_in(std::uint8_t endpoint, std::span<std::uint8_t> buffer, UsbTimeout timeout) = 0;
   [[nodiscard]] virtual const UsbDeviceDescription& description() const = 0;
 
   // wMaxPacketSize from the descriptors (0 for an unknown endpoint).

@@ -76,8 +76,8 @@ struct WasatchEeprom {
   std::uint16_t watchdog_s = 10;
   std::array<double, 3> degc_to_dac{};
   std::array<double, 3> adc_to_degc{};
-  std::int16_t tec_min_c = 0;  // page 1 byte 30 (min_temp_degC)
-  std::int16_t tec_max_c = 0;  // page 1 byte 28 (max_temp_degC)
+  std::int16_t tec_min_c = 0;                // page 1 byte 30 (min_temp_degC)
+  std::int16_t tec_max_c = 0;                // page 1 byte 28 (max_temp_degC)
   std::uint16_t startup_integration_ms = 0;  // page 0 bytes 43-44 (format >= 3)
   std::int16_t startup_temp_c = 0;           // page 0 bytes 45-46
   float detector_gain = 0;                   // page 0 bytes 48-51 (format >= 3)

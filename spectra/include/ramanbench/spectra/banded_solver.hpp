@@ -31,8 +31,8 @@ WhittakerBackend best_backend();
 // Weights must be finite and >= 0 with at least diff_order + 1 of them non-zero (so that the
 // matrix is positive definite). Backends other than reference handle diff_order == 2 and
 // use the reference solver for other orders and for very short inputs.
-Result<std::vector<double>> whittaker_smooth(std::span<const double> y, std::span<const double> weights,
-                                             double lam, int diff_order = 2,
+Result<std::vector<double>> whittaker_smooth(std::span<const double> y, std::span<const double> weights, double lam,
+                                             int diff_order = 2,
                                              WhittakerBackend backend = WhittakerBackend::automatic);
 
 }  // namespace ramanbench::spectra

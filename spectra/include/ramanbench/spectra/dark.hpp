@@ -15,8 +15,8 @@ namespace ramanbench::spectra {
 Result<std::vector<double>> subtract_dark(std::span<const double> counts, std::span<const double> dark);
 
 struct ElectricDarkResult {
-  std::vector<double> y;           // counts - dark_offset_counts
-  double dark_offset_counts = 0;   // mean of counts at the electric-dark pixels
+  std::vector<double> y;          // counts - dark_offset_counts
+  double dark_offset_counts = 0;  // mean of counts at the electric-dark pixels
 };
 
 // Subtracts the mean of counts[i] over `dark_pixels` (python-seabreeze

@@ -28,7 +28,7 @@
 namespace ramanbench::spectra {
 
 struct DespikeParams {
-  double threshold = 3.5;   // |modified z| above which a step is an outlier (Iglewicz & Hoaglin's 3.5, cited by WH)
+  double threshold = 3.5;     // |modified z| above which a step is an outlier (Iglewicz & Hoaglin's 3.5, cited by WH)
   int window_half_width = 3;  // m: replacement is the mean of non-spike pixels in [i-m, i+m]
   int max_spike_width = 3;    // longest run of pixels treated as one spike
 };

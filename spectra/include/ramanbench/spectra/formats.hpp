@@ -13,9 +13,9 @@ namespace ramanbench::spectra {
 
 enum class FileFormat { csv, jcamp, json };
 
-std::string_view to_string(FileFormat f);                    // "csv", "jdx", "json"
+std::string_view to_string(FileFormat f);                            // "csv", "jdx", "json"
 std::optional<FileFormat> parse_file_format(std::string_view name);  // csv|jdx|jcamp|dx|json
-std::string_view file_extension(FileFormat f);               // ".csv", ".jdx", ".json"
+std::string_view file_extension(FileFormat f);                       // ".csv", ".jdx", ".json"
 
 // JCAMP-DX when the text starts with "##TITLE=", JSON when it starts with '{', else text.
 FileFormat detect_format(std::string_view head);

@@ -81,8 +81,7 @@ enum class OutOfRange {
 };
 
 // Counts times the correction factor. Errors name `shift_cm1` for a point outside the range.
-Result<std::vector<double>> apply_response_correction(std::span<const double> shift_cm1,
-                                                      std::span<const double> counts,
+Result<std::vector<double>> apply_response_correction(std::span<const double> shift_cm1, std::span<const double> counts,
                                                       const ResponseCorrection& correction);
 
 // The Spectrum form: x must be a Raman shift; records the stage in meta.processing.

@@ -45,7 +45,7 @@ struct PeakFitOptions {
   double group_gap_fwhm = 3.0;
   // A group's window reaches this many FWHM beyond its outermost centres.
   double window_fwhm = 3.0;
-  double eta_guess = 0.5;     // pseudo-Voigt start; eta is kept in [0, 1]
+  double eta_guess = 0.5;  // pseudo-Voigt start; eta is kept in [0, 1]
   // Refit each group once more on y minus the other groups' fitted lines, so that long
   // Lorentzian tails of neighbours do not bias it.
   bool subtract_other_groups = true;
@@ -64,8 +64,8 @@ struct FittedPeak {
   Estimate fwhm;
   Estimate height;
   Estimate area;
-  Estimate eta;          // Lorentzian fraction: fixed 0 (Gaussian) or 1 (Lorentzian) with error 0
-  double snr = 0;        // height / PeakFitResult::noise
+  Estimate eta;           // Lorentzian fraction: fixed 0 (Gaussian) or 1 (Lorentzian) with error 0
+  double snr = 0;         // height / PeakFitResult::noise
   std::size_t group = 0;  // index into PeakFitResult::groups
   // false when the line's group could not be fitted (the spectrum has fewer samples than the
   // model has parameters + 1): every estimate is NaN and `status` says why.

@@ -31,9 +31,9 @@ struct Interval {
 
 // Each field mirrors the find_peaks keyword of the same name; nullopt means scipy's None.
 struct FindPeaksOptions {
-  std::optional<Interval> height;        // x[peak]
-  std::optional<Interval> threshold;     // vertical distance to both neighbouring samples
-  std::optional<double> distance;        // minimal horizontal distance in samples, >= 1
+  std::optional<Interval> height;     // x[peak]
+  std::optional<Interval> threshold;  // vertical distance to both neighbouring samples
+  std::optional<double> distance;     // minimal horizontal distance in samples, >= 1
   std::optional<Interval> prominence;
   std::optional<Interval> width;         // in samples, measured at rel_height
   std::optional<double> wlen;            // prominence window in samples, > 1 (rounded up)
@@ -90,12 +90,11 @@ struct PeakWidths {
 };
 
 // scipy.signal.peak_prominences: `peaks` must be valid indices; wlen as in find_peaks.
-Result<Prominences> peak_prominences(std::span<const double> signal,
-                                     std::span<const std::size_t> peaks,
+Result<Prominences> peak_prominences(std::span<const double> signal, std::span<const std::size_t> peaks,
                                      std::optional<double> wlen = std::nullopt);
 
 // scipy.signal.peak_widths with given prominence data (bases must bracket each peak).
-Result<PeakWidths> peak_widths(std::span<const double> signal, std::span<const std::size_t> peaks,
-                               double rel_height, const Prominences& prominence_data);
+Result<PeakWidths> peak_widths(std::span<const double> signal, std::span<const std::size_t> peaks, double rel_height,
+                               const Prominences& prominence_data);
 
 }  // namespace ramanbench::spectra

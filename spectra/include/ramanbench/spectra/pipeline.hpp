@@ -36,7 +36,7 @@ std::string_view to_string(BaselineMethod m);
 std::optional<BaselineMethod> parse_baseline_method(std::string_view name);
 std::string_view to_string(NormalizeMethod m);  // max, area, vector, min-max, snv, band
 std::optional<NormalizeMethod> parse_normalize_method(std::string_view name);
-std::string_view to_string(PeakShape s);        // gaussian, lorentzian, pseudo-voigt
+std::string_view to_string(PeakShape s);  // gaussian, lorentzian, pseudo-voigt
 std::optional<PeakShape> parse_peak_shape(std::string_view name);
 
 struct BaselineStage {
@@ -66,14 +66,14 @@ struct PeakStage {
 };
 
 struct PipelineConfig {
-  std::optional<std::vector<double>> dark;       // a stored dark spectrum (same length as the input)
+  std::optional<std::vector<double>> dark;        // a stored dark spectrum (same length as the input)
   std::vector<std::size_t> electric_dark_pixels;  // or the mean of these optically masked pixels
   std::optional<NonlinearityParams> nonlinearity;
   std::optional<DespikeParams> despike;
-  std::optional<ReferenceStandard> standard;           // Raman-shift correction against this standard
-  int standard_order = 0;                              // 0 offset, 1 offset + slope
+  std::optional<ReferenceStandard> standard;             // Raman-shift correction against this standard
+  int standard_order = 0;                                // 0 offset, 1 offset + slope
   std::optional<ResponseCorrection> intensity_response;  // relative-intensity correction
-  std::optional<std::pair<double, double>> crop;       // inclusive x range
+  std::optional<std::pair<double, double>> crop;         // inclusive x range
   SmoothStage smooth;
   BaselineStage baseline;
   std::optional<NormalizeParams> normalize;
@@ -85,11 +85,11 @@ struct PeakRow {
   double position = 0;    // x at that index
   double height = 0;      // corrected signal at the peak
   double prominence = 0;
-  double width = 0;       // in samples, at rel_height
+  double width = 0;  // in samples, at rel_height
   double left_ips = 0, right_ips = 0;
   std::optional<FittedPeak> fit;  // when a fit was asked for and the line could be fitted
   std::string fit_status;         // FittedPeak::status when a fit was asked for, else empty
-  double snr = 0;  // height over the noise of the baseline-corrected residual
+  double snr = 0;                 // height over the noise of the baseline-corrected residual
 };
 
 struct PipelineResult {
@@ -102,10 +102,10 @@ struct PipelineResult {
   std::vector<std::size_t> spike_indices;
   std::optional<ShiftCorrection> shift_correction;
   std::vector<PeakRow> peaks;
-  double prominence_used = 0;     // absolute prominence after prominence_rel
-  double noise = 0;               // noise sigma of the corrected signal
+  double prominence_used = 0;        // absolute prominence after prominence_rel
+  double noise = 0;                  // noise sigma of the corrected signal
   std::vector<std::string> applied;  // each stage with its parameters, for meta.processing
-  Spectrum output;                // `corrected` as a Spectrum with metadata and peak marks
+  Spectrum output;                   // `corrected` as a Spectrum with metadata and peak marks
 };
 
 // Called at each stage boundary with the stage name; begin = true before it runs.

@@ -47,8 +47,7 @@ Result<std::vector<EmissionLine>> load_emission_lines(const std::filesystem::pat
 
 // JSON {"standards": [{"name", "aliases", "display_name", "source", "bands": [{"shift_cm1",
 // "relative_intensity", "primary"}]}]} as in assets/calibration/reference_standards.json.
-Result<std::vector<ReferenceStandard>> parse_reference_standards(std::string_view json_text,
-                                                                 std::string_view what);
+Result<std::vector<ReferenceStandard>> parse_reference_standards(std::string_view json_text, std::string_view what);
 Result<std::vector<ReferenceStandard>> load_reference_standards(const std::filesystem::path& json_file);
 
 // Looks a standard up by name or alias, ignoring case, spaces, '-' and '_'. An unknown name is

@@ -18,14 +18,14 @@ using Milliseconds = std::chrono::duration<double, std::milli>;
 
 enum class XUnit { pixel, wavelength_nm, raman_shift_cm1 };
 
-std::string_view to_string(XUnit unit);         // "pixel", "nm", "cm-1"
+std::string_view to_string(XUnit unit);                    // "pixel", "nm", "cm-1"
 std::optional<XUnit> parse_x_unit(std::string_view text);  // accepts the names above and common spellings
 
 // A marked peak, written to JCAMP-DX ##PEAK TABLE and the peak CSV.
 struct PeakMark {
   double position = 0;  // in the spectrum's x unit
   double height = 0;
-  double width = 0;     // FWHM in x units, 0 when unknown
+  double width = 0;  // FWHM in x units, 0 when unknown
   bool operator==(const PeakMark&) const = default;
 };
 
@@ -39,10 +39,10 @@ struct Metadata {
   std::optional<double> excitation_nm;
   std::optional<double> laser_power_mw;
   std::optional<double> detector_temperature_c;
-  std::string timestamp_utc;               // ISO 8601, e.g. 2026-12-14T19:20:23.123Z
-  std::vector<std::string> processing;     // stages applied, in order, with their parameters
+  std::string timestamp_utc;            // ISO 8601, e.g. 2026-12-14T19:20:23.123Z
+  std::vector<std::string> processing;  // stages applied, in order, with their parameters
   std::string software_version;
-  std::vector<double> wavelength_coeffs;   // pixel -> nm polynomial, lowest order first
+  std::vector<double> wavelength_coeffs;     // pixel -> nm polynomial, lowest order first
   std::map<std::string, std::string> extra;  // anything else a source file or device reported
   bool operator==(const Metadata&) const = default;
 };

@@ -50,13 +50,13 @@ struct TextTable {
   // "ramanbench", "rruff", "enlighten", "horiba", "bwtek", "jasco", or for any other table
   // "csv" (',' or ';'), "tsv" (tab) or "whitespace".
   std::string flavour;
-  std::vector<std::string> column_names;     // empty strings where the file names none
+  std::vector<std::string> column_names;  // empty strings where the file names none
   // columns[c][row]. All values are finite, except that a quiet NaN marks a blank cell in
   // the flavours whose exports leave cells blank (BWTek, for pixels outside its wavelength
   // calibration); everywhere else a blank cell is a parse error.
   std::vector<std::vector<double>> columns;
-  std::vector<Field> header_fields;          // key/value pairs from the header (and trailer), in file order
-  std::vector<std::size_t> row_lines;        // 1-based line number of each row
+  std::vector<Field> header_fields;    // key/value pairs from the header (and trailer), in file order
+  std::vector<std::size_t> row_lines;  // 1-based line number of each row
 };
 
 // `what` names the source in error messages ("file.txt:LINE: ...").

@@ -154,12 +154,12 @@ struct LambdaSearchParams {
 };
 
 struct LambdaChoice {
-  double lam = 0;                  // the chosen value (also in result.lam)
-  std::vector<double> lam_grid;    // the values tried, increasing
-  std::vector<double> residual;    // log10 of the weighted residual sum of squares, per lam
-  std::vector<double> roughness;   // log10 ||D z||^2, per lam
-  std::vector<double> curvature;   // of the L-curve at each lam (0 at the ends)
-  BaselineResult result;           // the method's output at the chosen lam
+  double lam = 0;                 // the chosen value (also in result.lam)
+  std::vector<double> lam_grid;   // the values tried, increasing
+  std::vector<double> residual;   // log10 of the weighted residual sum of squares, per lam
+  std::vector<double> roughness;  // log10 ||D z||^2, per lam
+  std::vector<double> curvature;  // of the L-curve at each lam (0 at the ends)
+  BaselineResult result;          // the method's output at the chosen lam
 };
 
 Result<LambdaChoice> choose_lambda(std::span<const double> y, const LambdaSearchParams& params = {});

@@ -65,16 +65,16 @@ struct WavelengthCalibrationOptions {
   // own order): 0 = choose 2..max_order by leave-one-out RMS, else fixed 1..9.
   int order = 0;
   int max_order = 5;
-  double max_offset_nm = 3.0;      // search range for a constant error of the initial axis
-  double match_tolerance_nm = 0;   // final matching window; 0 = from the measured line width
-  double min_snr = 5.0;            // peaks below this prominence / noise are ignored
-  double clip_sigma = 3.5;         // residuals beyond this many robust sigmas are rejected
-  double min_clip_nm = 0.01;       // ... but never one smaller than this
-  std::size_t min_lines = 5;       // fewer fitted lines than this is an error
+  double max_offset_nm = 3.0;     // search range for a constant error of the initial axis
+  double match_tolerance_nm = 0;  // final matching window; 0 = from the measured line width
+  double min_snr = 5.0;           // peaks below this prominence / noise are ignored
+  double clip_sigma = 3.5;        // residuals beyond this many robust sigmas are rejected
+  double min_clip_nm = 0.01;      // ... but never one smaller than this
+  std::size_t min_lines = 5;      // fewer fitted lines than this is an error
   // The references are the list convolved to the measured line width; a reference peak pulled
   // more than blend_shift x FWHM off its main line by neighbours counts as a blend.
   double blend_shift = 0.05;
-  bool use_blends = true;          // false: blends are matched but kept out of the fit
+  bool use_blends = true;  // false: blends are matched but kept out of the fit
 };
 
 struct WavelengthCalibration {
@@ -86,7 +86,7 @@ struct WavelengthCalibration {
   double fwhm_nm = 0;         // median line width: sets the matching window and the references
   std::size_t peaks_found = 0;
   std::size_t lines_used = 0;
-  double min_line_nm = 0;     // the fitted lines span this range; outside it the model extrapolates
+  double min_line_nm = 0;  // the fitted lines span this range; outside it the model extrapolates
   double max_line_nm = 0;
   std::vector<LineMatch> lines;  // every matched peak, ascending axis; rejected ones flagged
 };
@@ -111,11 +111,11 @@ struct LaserCalibrationOptions {
 };
 
 struct LaserCalibration {
-  double laser_nm = 0;              // effective excitation wavelength
+  double laser_nm = 0;  // effective excitation wavelength
   double nominal_laser_nm = 0;
-  double band_nm = 0;               // the measured band on the calibrated wavelength axis
-  double reference_shift_cm1 = 0;   // e.g. 520.45 for silicon
-  double nominal_error_cm1 = 0;     // band shift on the nominal laser minus the reference
+  double band_nm = 0;              // the measured band on the calibrated wavelength axis
+  double reference_shift_cm1 = 0;  // e.g. 520.45 for silicon
+  double nominal_error_cm1 = 0;    // band shift on the nominal laser minus the reference
 };
 
 // `wavelength_nm` is the calibrated axis of the reference spectrum; uses the standard's primary band.
@@ -151,8 +151,8 @@ struct BandMatch {
 };
 
 struct BandMatchOptions {
-  double max_offset_cm1 = 15;        // search range for a constant offset before matching
-  double match_tolerance_cm1 = 4;    // window after the offset is removed
+  double max_offset_cm1 = 15;      // search range for a constant offset before matching
+  double match_tolerance_cm1 = 4;  // window after the offset is removed
   double min_snr = 8;
   // A band off the fit by more than this (and by 4 robust sigma) is rejected. Polystyrene 795.8
   // and 1450.5 sit 1-1.7 cm-1 low even in the already-corrected ENLIGHTEN 785 nm library
@@ -175,7 +175,7 @@ struct ShiftCorrection {
   std::string standard;
   double rms_before_cm1 = 0;  // of the bands used in the fit
   double rms_after_cm1 = 0;
-  double cv_rms_cm1 = 0;      // leave-one-out: the bands' residuals when each is predicted
+  double cv_rms_cm1 = 0;          // leave-one-out: the bands' residuals when each is predicted
   double rms_all_before_cm1 = 0;  // of every matched band, rejected ones included
   double rms_all_after_cm1 = 0;
   std::size_t bands_used = 0;
@@ -186,8 +186,7 @@ struct ShiftCorrection {
 
 // Finds the bands of `standard` in a spectrum on a Raman-shift axis (no correction fitted; the
 // offset search only pairs peaks with bands). For checking an axis calibrated some other way.
-Result<std::vector<BandMatch>> match_reference_bands(std::span<const double> shift_cm1,
-                                                     std::span<const double> counts,
+Result<std::vector<BandMatch>> match_reference_bands(std::span<const double> shift_cm1, std::span<const double> counts,
                                                      const ReferenceStandard& standard,
                                                      const BandMatchOptions& options = {});
 

@@ -39,17 +39,17 @@ class TempDir {
 // A test that cannot run for want of a tool, a device emulation or ../shared skips with the
 // reason outside CI and fails under CI=true, naming what is missing (docs/testing.md): CI can
 // never pass by skipping. `what` is streamed, so it may be `"x" << y`.
-#define RAMANBENCH_MISSING(what)                                          \
-  do {                                                                    \
-    if (::ramanbench::test::in_ci()) {                                    \
-      GTEST_FAIL() << "CI=true and missing: " << what;                    \
-    } else {                                                              \
-      GTEST_SKIP() << "missing: " << what;                                \
-    }                                                                     \
+#define RAMANBENCH_MISSING(what)                       \
+  do {                                                 \
+    if (::ramanbench::test::in_ci()) {                 \
+      GTEST_FAIL() << "CI=true and missing: " << what; \
+    } else {                                           \
+      GTEST_SKIP() << "missing: " << what;             \
+    }                                                  \
   } while (0)
 
 // ../shared as var, or the test skips (fails in CI) when it is not there (a clone without it).
-#define RAMANBENCH_REQUIRE_SHARED(var)                                               \
-  const auto var##_opt = ::ramanbench::test::shared_dir();                          \
-  if (!var##_opt) RAMANBENCH_MISSING("../shared (set RAMANBENCH_SHARED_DIR)");       \
+#define RAMANBENCH_REQUIRE_SHARED(var)                                         \
+  const auto var##_opt = ::ramanbench::test::shared_dir();                     \
+  if (!var##_opt) RAMANBENCH_MISSING("../shared (set RAMANBENCH_SHARED_DIR)"); \
   const std::filesystem::path var = *var##_opt

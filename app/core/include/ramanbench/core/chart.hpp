@@ -19,8 +19,14 @@ struct Rgb {
 };
 
 // A palette that stays apart for colour-blind readers (Okabe–Ito).
-inline constexpr std::array<Rgb, 8> k_palette{{{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167},
-                                               {230, 159, 0}, {86, 180, 233}, {120, 120, 120}, {0, 0, 0}}};
+inline constexpr std::array<Rgb, 8> k_palette{{{0, 114, 178},
+                                               {213, 94, 0},
+                                               {0, 158, 115},
+                                               {204, 121, 167},
+                                               {230, 159, 0},
+                                               {86, 180, 233},
+                                               {120, 120, 120},
+                                               {0, 0, 0}}};
 
 struct LineSeries {
   std::string label;

@@ -24,8 +24,8 @@ struct LaserSnapshot {
   instruments::LaserIdentity identity;
   bool connected = false;
   bool emission_requested = false;
-  std::string last_error;        // latest driver or policy error, "" if none
-  std::string shutdown_reason;   // why emission was last switched off by the policy
+  std::string last_error;       // latest driver or policy error, "" if none
+  std::string shutdown_reason;  // why emission was last switched off by the policy
   std::uint64_t polls = 0;
   std::uint64_t beats = 0;
 };
@@ -40,7 +40,8 @@ struct LaserWorkerOptions {
 
 class LaserWorker {
  public:
-  LaserWorker(std::unique_ptr<instruments::LaserSource> laser, instruments::Clock& clock, LaserWorkerOptions options = {});
+  LaserWorker(std::unique_ptr<instruments::LaserSource> laser, instruments::Clock& clock,
+              LaserWorkerOptions options = {});
   ~LaserWorker();  // stop()
   LaserWorker(const LaserWorker&) = delete;
   LaserWorker& operator=(const LaserWorker&) = delete;

@@ -23,7 +23,7 @@ namespace ramanbench::core {
 
 enum class Connection { disconnected, connecting, connected, failed };
 enum class LaserState { off, armed, warmup, emitting, fault, unknown };  // unknown: not read yet or unreadable
-enum class InterlockState { closed, open, not_readable };  // never assumed closed
+enum class InterlockState { closed, open, not_readable };                // never assumed closed
 
 struct LaserStatus {
   Connection connection = Connection::disconnected;
@@ -31,10 +31,10 @@ struct LaserStatus {
   std::string model;
   LaserState state = LaserState::unknown;
   InterlockState interlock = InterlockState::not_readable;
-  bool operator_armed = false;   // the operator's arm request as the worker holds it
-  bool enable_pending = false;   // emission requested, not yet confirmed by the laser
+  bool operator_armed = false;  // the operator's arm request as the worker holds it
+  bool enable_pending = false;  // emission requested, not yet confirmed by the laser
   std::uint32_t fault_bits = 0;
-  std::string fault_text;        // names the set bits, empty without a fault
+  std::string fault_text;  // names the set bits, empty without a fault
   // The rest is what the connected laser reports (its identity and readings); 0 until one is
   // connected, never a model's values assumed.
   double power_setpoint_mw = 0;
@@ -46,7 +46,7 @@ struct LaserStatus {
   double max_wavelength_nm = 0;
   double diode_temperature_c = 0;
   double tec_temperature_c = 0;
-  bool has_watchdog = false;     // false: only the host-side lease protects against a hung host
+  bool has_watchdog = false;  // false: only the host-side lease protects against a hung host
 };
 
 struct SpectrometerStatus {
@@ -60,14 +60,14 @@ struct SpectrometerStatus {
   bool has_dark = false;
   bool live = false;
   double detector_temperature_c = 0;
-  double achieved_rate_hz = 0;   // spectra per second actually acquired
+  double achieved_rate_hz = 0;  // spectra per second actually acquired
 };
 
 // The power meter at the sample (sim:power-meter, hid://20ce:0011): its latest reading.
 struct PowerMeterStatus {
   Connection connection = Connection::disconnected;
   std::string uri;
-  std::string model;             // "Mini-Circuits PWR-SEN-6GHS+"
+  std::string model;  // "Mini-Circuits PWR-SEN-6GHS+"
   std::string serial;
   std::optional<double> power_at_sample_mw;  // the latest good reading; empty before the first
   std::string reading_timestamp_utc;         // when that reading arrived (ISO 8601)
@@ -80,19 +80,19 @@ struct PowerMeterStatus {
 struct DeviceStatus {
   Connection connection = Connection::disconnected;  // connected while either instrument is
   std::string uri;                                   // the instruments' URIs, for the status line
-  std::string error;             // last error as one line, empty when none
+  std::string error;                                 // last error as one line, empty when none
   LaserStatus laser;
   SpectrometerStatus spectrometer;
   PowerMeterStatus power_meter;
-  double last_contact_s = 0;     // worker clock of the last good exchange with the devices
+  double last_contact_s = 0;  // worker clock of the last good exchange with the devices
 };
 
 // ---- spectrum and its processing ----------------------------------------------------------
 
 struct PeakMarker {
-  double x = 0;        // in the spectrum's x unit
+  double x = 0;  // in the spectrum's x unit
   double y = 0;
-  std::string name;    // optional assignment ("PS 1001"); the GUI labels the position itself
+  std::string name;  // optional assignment ("PS 1001"); the GUI labels the position itself
 };
 
 struct BandMarker {
@@ -106,7 +106,7 @@ struct ProcessingSettings {
   int baseline_max_iterations = 60;
   double baseline_tolerance = 1e-3;  // arPLS weight change that counts as converged
   bool peaks = true;
-  double peak_threshold_sigma = 8;   // peak height over the noise of the corrected signal (SNR)
+  double peak_threshold_sigma = 8;  // peak height over the noise of the corrected signal (SNR)
   int peak_min_separation_px = 6;
   bool operator==(const ProcessingSettings&) const = default;
 };
@@ -116,7 +116,7 @@ struct SpectrumSnapshot {
   std::uint64_t sequence = 0;
   spectra::XUnit unit = spectra::XUnit::pixel;
   std::vector<double> x, y, dark, baseline, corrected;  // dark/baseline/corrected empty or x-sized
-  std::vector<double> wavelength_coeffs;                 // pixel -> nm, lowest order first
+  std::vector<double> wavelength_coeffs;                // pixel -> nm, lowest order first
   std::optional<double> excitation_nm;
   double integration_ms = 0;
   int accumulations = 1;
@@ -168,8 +168,8 @@ struct BatchStatus {
 
 // One line of the Instruments panel's list: a device found by discovery or a simulator.
 struct InstrumentEntry {
-  std::string kind;    // "usb-spectrometer", "serial", "configured", "simulator"
-  std::string uri;     // what Connect takes
+  std::string kind;  // "usb-spectrometer", "serial", "configured", "simulator"
+  std::string uri;   // what Connect takes
   std::string name;
   std::string detail;
 };
@@ -188,7 +188,7 @@ struct StatusSnapshot {
   ProcessingSettings processing;
   CalibrationStatus calibration;
   BatchStatus batch;
-  std::vector<LogLine> log;              // the most recent lines, oldest first
+  std::vector<LogLine> log;  // the most recent lines, oldest first
   std::vector<BandMarker> reference_bands;
   std::vector<InstrumentEntry> instruments;  // from the last discovery
   std::uint64_t spectra_published = 0;
@@ -229,8 +229,8 @@ struct UiInputs {
   std::span<const LogLine> log;
   std::span<const BandMarker> reference_bands;
   std::span<const InstrumentEntry> instruments;
-  double now_s = 0;              // the frame loop's clock; the UI reads no clock itself
-  double display_rate_hz = 0;    // frames per second the frame loop achieved
+  double now_s = 0;            // the frame loop's clock; the UI reads no clock itself
+  double display_rate_hz = 0;  // frames per second the frame loop achieved
 };
 
 // Fills UiInputs from the latest snapshots (either may be null).
@@ -238,8 +238,19 @@ inline UiInputs make_ui_inputs(const SpectrumSnapshot* s, const StatusSnapshot* 
   UiInputs in;
   in.now_s = now_s;
   if (s != nullptr) {
-    in.spectrum = {s->sequence, s->x, s->y, s->dark, s->baseline, s->corrected, s->unit, s->wavelength_coeffs,
-                   s->excitation_nm, s->integration_ms, s->accumulations, s->dark_subtracted, s->instrument,
+    in.spectrum = {s->sequence,
+                   s->x,
+                   s->y,
+                   s->dark,
+                   s->baseline,
+                   s->corrected,
+                   s->unit,
+                   s->wavelength_coeffs,
+                   s->excitation_nm,
+                   s->integration_ms,
+                   s->accumulations,
+                   s->dark_subtracted,
+                   s->instrument,
                    s->timestamp_utc};
     in.processing.peaks = s->peaks;
     in.processing.iterations = s->baseline_iterations;
@@ -262,42 +273,103 @@ inline UiInputs make_ui_inputs(const SpectrumSnapshot* s, const StatusSnapshot* 
 // ---- commands (intents) ---------------------------------------------------------------------
 
 namespace cmd {
-struct Connect { std::string uri; bool operator==(const Connect&) const = default; };
-struct Disconnect { bool operator==(const Disconnect&) const = default; };
-struct Arm { bool operator==(const Arm&) const = default; };
-struct Disarm { bool operator==(const Disarm&) const = default; };
-struct SetPower { double power_mw = 0; bool operator==(const SetPower&) const = default; };
-struct SetWavelength { double wavelength_nm = 0; bool operator==(const SetWavelength&) const = default; };
-struct SetEmission { bool on = false; bool operator==(const SetEmission&) const = default; };
-struct Stop { bool operator==(const Stop&) const = default; };
-struct SetIntegration { double integration_ms = 0; bool operator==(const SetIntegration&) const = default; };
-struct SetAccumulations { int count = 1; bool operator==(const SetAccumulations&) const = default; };
-struct SetDarkSubtraction { bool on = false; bool operator==(const SetDarkSubtraction&) const = default; };
-struct TakeDark { bool operator==(const TakeDark&) const = default; };
-struct AcquireSingle { bool operator==(const AcquireSingle&) const = default; };
-struct SetLive { bool on = false; bool operator==(const SetLive&) const = default; };
-struct Save { std::string path; bool operator==(const Save&) const = default; };  // format from the extension
-struct SetProcessing { ProcessingSettings settings; bool operator==(const SetProcessing&) const = default; };
+struct Connect {
+  std::string uri;
+  bool operator==(const Connect&) const = default;
+};
+struct Disconnect {
+  bool operator==(const Disconnect&) const = default;
+};
+struct Arm {
+  bool operator==(const Arm&) const = default;
+};
+struct Disarm {
+  bool operator==(const Disarm&) const = default;
+};
+struct SetPower {
+  double power_mw = 0;
+  bool operator==(const SetPower&) const = default;
+};
+struct SetWavelength {
+  double wavelength_nm = 0;
+  bool operator==(const SetWavelength&) const = default;
+};
+struct SetEmission {
+  bool on = false;
+  bool operator==(const SetEmission&) const = default;
+};
+struct Stop {
+  bool operator==(const Stop&) const = default;
+};
+struct SetIntegration {
+  double integration_ms = 0;
+  bool operator==(const SetIntegration&) const = default;
+};
+struct SetAccumulations {
+  int count = 1;
+  bool operator==(const SetAccumulations&) const = default;
+};
+struct SetDarkSubtraction {
+  bool on = false;
+  bool operator==(const SetDarkSubtraction&) const = default;
+};
+struct TakeDark {
+  bool operator==(const TakeDark&) const = default;
+};
+struct AcquireSingle {
+  bool operator==(const AcquireSingle&) const = default;
+};
+struct SetLive {
+  bool on = false;
+  bool operator==(const SetLive&) const = default;
+};
+struct Save {
+  std::string path;
+  bool operator==(const Save&) const = default;
+};  // format from the extension
+struct SetProcessing {
+  ProcessingSettings settings;
+  bool operator==(const SetProcessing&) const = default;
+};
 struct StartCalibration {
   std::string trajectory_path, scenario_path;
   bool operator==(const StartCalibration&) const = default;
 };
-struct CancelCalibration { bool operator==(const CancelCalibration&) const = default; };
-struct ApplyLambdaOpt { double wavelength_nm = 0; bool operator==(const ApplyLambdaOpt&) const = default; };
-struct LoadPlan { std::string path; bool operator==(const LoadPlan&) const = default; };
-struct ValidatePlan { bool operator==(const ValidatePlan&) const = default; };
-struct RunPlan { bool operator==(const RunPlan&) const = default; };
-struct CancelPlan { bool operator==(const CancelPlan&) const = default; };
-struct OpenResults { std::string dir; bool operator==(const OpenResults&) const = default; };
-struct RefreshInstruments { bool operator==(const RefreshInstruments&) const = default; };
+struct CancelCalibration {
+  bool operator==(const CancelCalibration&) const = default;
+};
+struct ApplyLambdaOpt {
+  double wavelength_nm = 0;
+  bool operator==(const ApplyLambdaOpt&) const = default;
+};
+struct LoadPlan {
+  std::string path;
+  bool operator==(const LoadPlan&) const = default;
+};
+struct ValidatePlan {
+  bool operator==(const ValidatePlan&) const = default;
+};
+struct RunPlan {
+  bool operator==(const RunPlan&) const = default;
+};
+struct CancelPlan {
+  bool operator==(const CancelPlan&) const = default;
+};
+struct OpenResults {
+  std::string dir;
+  bool operator==(const OpenResults&) const = default;
+};
+struct RefreshInstruments {
+  bool operator==(const RefreshInstruments&) const = default;
+};
 }  // namespace cmd
 
 using UiCommand =
     std::variant<cmd::Connect, cmd::Disconnect, cmd::Arm, cmd::Disarm, cmd::SetPower, cmd::SetWavelength,
                  cmd::SetEmission, cmd::Stop, cmd::SetIntegration, cmd::SetAccumulations, cmd::SetDarkSubtraction,
-                 cmd::TakeDark, cmd::AcquireSingle, cmd::SetLive, cmd::Save, cmd::SetProcessing,
-                 cmd::StartCalibration, cmd::CancelCalibration, cmd::ApplyLambdaOpt, cmd::LoadPlan,
-                 cmd::ValidatePlan, cmd::RunPlan, cmd::CancelPlan, cmd::OpenResults, cmd::RefreshInstruments>;
+                 cmd::TakeDark, cmd::AcquireSingle, cmd::SetLive, cmd::Save, cmd::SetProcessing, cmd::StartCalibration,
+                 cmd::CancelCalibration, cmd::ApplyLambdaOpt, cmd::LoadPlan, cmd::ValidatePlan, cmd::RunPlan,
+                 cmd::CancelPlan, cmd::OpenResults, cmd::RefreshInstruments>;
 
 template <class C>
 bool holds(const UiCommand& c) {
@@ -334,12 +406,31 @@ using UiCommandQueue = CommandQueue<UiCommand>;
 
 // "SetPower" etc., for logs and test messages.
 inline std::string_view command_name(const UiCommand& c) {
-  static constexpr std::string_view names[] = {
-      "Connect",        "Disconnect",   "Arm",          "Disarm",        "SetPower",         "SetWavelength",
-      "SetEmission",    "Stop",         "SetIntegration", "SetAccumulations", "SetDarkSubtraction", "TakeDark",
-      "AcquireSingle",  "SetLive",      "Save",         "SetProcessing", "StartCalibration", "CancelCalibration",
-      "ApplyLambdaOpt", "LoadPlan",     "ValidatePlan", "RunPlan",       "CancelPlan",       "OpenResults",
-      "RefreshInstruments"};
+  static constexpr std::string_view names[] = {"Connect",
+                                               "Disconnect",
+                                               "Arm",
+                                               "Disarm",
+                                               "SetPower",
+                                               "SetWavelength",
+                                               "SetEmission",
+                                               "Stop",
+                                               "SetIntegration",
+                                               "SetAccumulations",
+                                               "SetDarkSubtraction",
+                                               "TakeDark",
+                                               "AcquireSingle",
+                                               "SetLive",
+                                               "Save",
+                                               "SetProcessing",
+                                               "StartCalibration",
+                                               "CancelCalibration",
+                                               "ApplyLambdaOpt",
+                                               "LoadPlan",
+                                               "ValidatePlan",
+                                               "RunPlan",
+                                               "CancelPlan",
+                                               "OpenResults",
+                                               "RefreshInstruments"};
   static_assert(std::size(names) == std::variant_size_v<UiCommand>);
   return names[c.index()];
 }

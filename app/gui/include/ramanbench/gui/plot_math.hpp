@@ -64,13 +64,12 @@ struct DataPoint {
 // The points of an ascending-x series to draw over `xr` on `columns` pixel columns: every
 // visible point (plus one on each side) when they are at most twice the columns, else per
 // column its minimum and maximum in their original order, so a one-sample spike survives.
-std::vector<DataPoint> decimate_minmax(std::span<const double> x, std::span<const double> y, AxisRange xr,
-                                       int columns);
+std::vector<DataPoint> decimate_minmax(std::span<const double> x, std::span<const double> y, AxisRange xr, int columns);
 
 struct LabelRequest {
   float anchor_x = 0, anchor_y = 0;  // screen point the label belongs to (above it)
   float width = 0, height = 0;
-  double priority = 0;               // higher is placed first (e.g. peak height)
+  double priority = 0;  // higher is placed first (e.g. peak height)
 };
 struct LabelBox {
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;

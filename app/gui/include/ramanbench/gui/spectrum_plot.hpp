@@ -16,7 +16,7 @@ namespace ramanbench::gui {
 
 struct PlotSeries {
   std::string_view label;
-  std::span<const double> x, y;  // x ascending
+  std::span<const double> x, y;      // x ascending
   std::uint32_t color = 0xFFFFFFFF;  // ImU32 (ABGR)
   float thickness = 1.5f;
 };
@@ -36,9 +36,8 @@ struct PlotAxes {
   int x_decimals = 1;  // for the readout
 };
 
-void spectrum_plot(const char* id, PlotView& view, std::span<const PlotSeries> series,
-                   std::span<const PlotPeak> peaks, std::span<const PlotBand> bands, const PlotAxes& axes,
-                   float width, float height);
+void spectrum_plot(const char* id, PlotView& view, std::span<const PlotSeries> series, std::span<const PlotPeak> peaks,
+                   std::span<const PlotBand> bands, const PlotAxes& axes, float width, float height);
 
 // A small non-interactive plot of one estimate with its ±σ band and an optional truth
 // line (the calibration panel's convergence plots, like the paper's Fig 7).

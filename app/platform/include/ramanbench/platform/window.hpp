@@ -39,8 +39,8 @@ class Window {
   [[nodiscard]] bool should_close() const;
   void wait_events(double timeout_s);  // glfwWaitEventsTimeout; woken by post_empty_event
   void poll_events();
-  void new_frame();                    // GL3 + GLFW backends' NewFrame (not ImGui::NewFrame)
-  void render();                       // viewport, clear, draw ImGui's draw data
+  void new_frame();                             // GL3 + GLFW backends' NewFrame (not ImGui::NewFrame)
+  void render();                                // viewport, clear, draw ImGui's draw data
   [[nodiscard]] RgbaImage read_pixels() const;  // the back buffer: call before swap()
   void swap();
   [[nodiscard]] float content_scale() const { return scale_; }

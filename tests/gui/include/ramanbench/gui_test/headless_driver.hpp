@@ -35,7 +35,7 @@ class HeadlessDriver {
 
   void frames(int n);
   void move(ImVec2 pos, int frames_n = 1);
-  void click(ImVec2 pos, int button = 0);         // 3 frames: move, press, release (1.86 fires on release)
+  void click(ImVec2 pos, int button = 0);  // 3 frames: move, press, release (1.86 fires on release)
   void double_click(ImVec2 pos);
   void wheel(ImVec2 pos, float notches, bool shift = false);
   void drag(ImVec2 from, ImVec2 to, int button = 0, int steps = 6);

@@ -41,18 +41,18 @@ struct SpectrometerChoice {
 struct Instruments {
   std::string laser_uri;
   std::vector<SpectrometerChoice> spectrometers;  // never empty after loading
-  std::string power_meter_uri;  // optional: hid://20ce:0011, sim:power-meter?...; power at the sample
+  std::string power_meter_uri;                    // optional: hid://20ce:0011, sim:power-meter?...; power at the sample
 };
 
 struct AcquisitionSettings {
   double integration_ms = 100;
-  int accumulations = 1;        // frames averaged by the spectrometer per spectrum
-  int dark_frames = 0;          // frames with the laser off, averaged and subtracted (0: none)
-  int throwaway_frames = 0;     // frames discarded after each change of wavelength or power
-  std::chrono::milliseconds laser_warmup{0};      // after emission is first on, before acquiring
+  int accumulations = 1;                            // frames averaged by the spectrometer per spectrum
+  int dark_frames = 0;                              // frames with the laser off, averaged and subtracted (0: none)
+  int throwaway_frames = 0;                         // frames discarded after each change of wavelength or power
+  std::chrono::milliseconds laser_warmup{0};        // after emission is first on, before acquiring
   std::chrono::milliseconds settle_timeout{30000};  // wavelength/power must settle within this
   double wavelength_tolerance_nm = 0.05;
-  double power_tolerance_rel = 0.02;              // |actual - set| <= rel * set
+  double power_tolerance_rel = 0.02;  // |actual - set| <= rel * set
   std::chrono::milliseconds delay_between_repeats{0};
   std::chrono::milliseconds delay_between_samples{0};
   bool electric_dark = false;
@@ -60,12 +60,12 @@ struct AcquisitionSettings {
 };
 
 struct Excitation {
-  double wavelength_nm = 0;   // what the laser is asked for (after "calibrated" resolution)
-  bool calibrated = false;    // from the calibration result's lambda_opt
-  double requested_nm = 0;    // lambda_opt itself, or the number in the plan
+  double wavelength_nm = 0;               // what the laser is asked for (after "calibrated" resolution)
+  bool calibrated = false;                // from the calibration result's lambda_opt
+  double requested_nm = 0;                // lambda_opt itself, or the number in the plan
   std::optional<double> lambda_sigma_nm;  // calibrated: lambda_opt's sigma
-  std::string note;           // e.g. "lambda_opt 1100.0 nm not reachable, nearest 800.0 nm"
-  double power_mw = 0;        // the sample's power_mw, or its element for this excitation
+  std::string note;                       // e.g. "lambda_opt 1100.0 nm not reachable, nearest 800.0 nm"
+  double power_mw = 0;                    // the sample's power_mw, or its element for this excitation
   PlanLocation where;
   PlanLocation power_where;
 };
@@ -73,10 +73,11 @@ struct Excitation {
 struct Sample {
   std::string name;              // file-name safe: [A-Za-z0-9._-]+
   std::string spectrometer_uri;  // optional override of the instruments' choice (e.g. ?sample=)
-  std::vector<SpectrometerChoice> spectrometers;  // [[sample.spectrometers]]: its own units by range, before the instruments'
+  std::vector<SpectrometerChoice>
+      spectrometers;  // [[sample.spectrometers]]: its own units by range, before the instruments'
 
   std::vector<Excitation> excitations;
-  double power_mw = 0;           // the first excitation's power (power_mw may be one per excitation)
+  double power_mw = 0;                              // the first excitation's power (power_mw may be one per excitation)
   std::optional<double> target_power_at_sample_mw;  // regulate with the power meter hook
   int repeats = 1;
   std::optional<double> integration_ms;  // overrides acquisition.integration_ms
@@ -115,7 +116,7 @@ struct Plan {
   std::optional<CalibrationInput> calibration;
   spectra::PipelineConfig processing;
   OutputSettings output;
-  std::uint64_t hash = 0;        // of the normalised content that decides which spectra are taken
+  std::uint64_t hash = 0;  // of the normalised content that decides which spectra are taken
   std::vector<std::string> warnings;
 };
 

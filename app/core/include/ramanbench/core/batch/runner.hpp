@@ -21,7 +21,7 @@
 namespace ramanbench::core::batch {
 
 struct Progress {
-  std::size_t done = 0;   // spectra written (including those a resume found done)
+  std::size_t done = 0;  // spectra written (including those a resume found done)
   std::size_t total = 0;
   std::string step;       // "PS-1 785.00 nm repeat 2/3: acquiring"
   double rate_per_s = 0;  // spectra per second in this process
@@ -34,7 +34,7 @@ struct Progress {
 
 struct RunOptions {
   std::filesystem::path out_dir;
-  bool resume = false;  // continue the run journaled in out_dir (same plan hash)
+  bool resume = false;                               // continue the run journaled in out_dir (same plan hash)
   std::function<void(const Progress&)> on_progress;  // called on the runner's thread
   std::function<void(const std::string&)> on_log;    // one line per event (warnings, faults)
   std::stop_token stop;                              // cancels within one exposure
@@ -57,12 +57,12 @@ enum class RunOutcome { completed, stopped, failed };
 
 struct RunReport {
   RunOutcome outcome = RunOutcome::failed;
-  std::string reason;                    // why it stopped or failed ("" when completed)
+  std::string reason;  // why it stopped or failed ("" when completed)
   std::size_t planned = 0;
-  std::size_t resumed_done = 0;          // steps a resume found already written
-  std::vector<SummaryRow> spectra;       // every spectrum of the run, in plan order (done before + now)
-  std::vector<std::string> warnings;     // plan warnings (e.g. nearest reachable wavelength)
-  std::string laser_shutdown;            // how the laser was left ("emission off (verified)")
+  std::size_t resumed_done = 0;       // steps a resume found already written
+  std::vector<SummaryRow> spectra;    // every spectrum of the run, in plan order (done before + now)
+  std::vector<std::string> warnings;  // plan warnings (e.g. nearest reachable wavelength)
+  std::string laser_shutdown;         // how the laser was left ("emission off (verified)")
   std::filesystem::path summary_csv;
 };
 

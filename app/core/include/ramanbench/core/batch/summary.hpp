@@ -17,17 +17,17 @@ struct SummaryRow {
   std::string sample;
   double excitation_nm = 0;
   int repeat = 0;
-  std::string file;              // stem relative to the out dir, e.g. "PS-1_ex785.00nm_r001"
+  std::string file;                // stem relative to the out dir, e.g. "PS-1_ex785.00nm_r001"
   std::vector<std::string> files;  // every file written for it (relative)
   double integration_ms = 0;
   int accumulations = 1;
-  double power_mw = 0;           // laser set-point
+  double power_mw = 0;  // laser set-point
   std::optional<double> power_at_sample_mw;
-  std::optional<double> peak_position;   // strongest peak, x unit of the processed spectrum
+  std::optional<double> peak_position;  // strongest peak, x unit of the processed spectrum
   std::optional<double> peak_height;
   std::optional<double> peak_snr;
   std::optional<bool> baseline_converged;  // none when processing is off
-  std::string spectrometer;      // model and serial
+  std::string spectrometer;                // model and serial
   std::string timestamp_utc;
 };
 

@@ -22,8 +22,8 @@ class BatchService {
 };
 
 struct BatchContext {
-  std::filesystem::path profile_dir;               // laser profiles
-  std::filesystem::path reference_standards_json;  // for [processing.xaxis] standard = NAME
+  std::filesystem::path profile_dir;                     // laser profiles
+  std::filesystem::path reference_standards_json;        // for [processing.xaxis] standard = NAME
   std::filesystem::path results_root = "batch-results";  // a plan's results go to ROOT/<plan stem>
   // The runner opens the plan's instruments itself (one owner per device handle): this lets
   // the bench's own workers go first, laser off. Returns an error line, or "" when released.

@@ -24,14 +24,14 @@
 namespace ramanbench::core::bench {
 
 struct DeviceBenchOptions {
-  std::string laser_uri, spectrometer_uri;  // connected at start when not empty
-  std::string power_meter_uri;              // connected at start when not empty
-  std::filesystem::path profile_dir;        // laser profiles (assets/devices)
+  std::string laser_uri, spectrometer_uri;         // connected at start when not empty
+  std::string power_meter_uri;                     // connected at start when not empty
+  std::filesystem::path profile_dir;               // laser profiles (assets/devices)
   std::filesystem::path reference_standards_json;  // batch plans' [processing.xaxis] standards
   std::filesystem::path batch_results_root = "batch-results";
-  LaserOpener open_laser;                   // default: instruments::open_laser
-  SpectrometerOpener open_spectrometer;     // default: instruments::open_spectrometer, coupled to the laser
-  PowerMeterOpener open_power_meter;        // default: instruments::open_power_meter, following the laser
+  LaserOpener open_laser;                // default: instruments::open_laser
+  SpectrometerOpener open_spectrometer;  // default: instruments::open_spectrometer, coupled to the laser
+  PowerMeterOpener open_power_meter;     // default: instruments::open_power_meter, following the laser
   // A spectrum carries the meter's reading only if it is at most this old when the exposure starts.
   std::chrono::milliseconds power_reading_max_age{2000};
   LaserWorkerOptions laser_worker;

@@ -26,8 +26,8 @@ struct LaserLight {
 };
 
 struct LaserControlOptions {
-  LaserOpener open;                             // required
-  LaserWorkerOptions worker;                    // poll period, lease, queue
+  LaserOpener open;           // required
+  LaserWorkerOptions worker;  // poll period, lease, queue
   std::size_t queue_capacity = 64;
 };
 

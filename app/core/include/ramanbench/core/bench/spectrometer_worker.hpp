@@ -24,9 +24,9 @@ using SpectrometerOpener = std::function<Result<std::unique_ptr<instruments::Spe
     std::string_view uri, instruments::LaserIlluminationFn light)>;
 
 struct SpectrometerWorkerOptions {
-  SpectrometerOpener open;                        // required
-  instruments::LaserIlluminationFn light;         // the coupled laser (wavelength 0 when none)
-  std::function<void()> notify;                   // after each spectrum published
+  SpectrometerOpener open;                 // required
+  instruments::LaserIlluminationFn light;  // the coupled laser (wavelength 0 when none)
+  std::function<void()> notify;            // after each spectrum published
   // The power at the sample (mW) just before an exposure; empty without a recent reading.
   std::function<std::optional<double>()> power_at_sample;
   double integration_ms = 100;

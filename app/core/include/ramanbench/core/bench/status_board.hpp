@@ -53,10 +53,14 @@ class StatusBoard {
   // none is connected; the URI line names both.
   static void summarise(DeviceStatus& d) {
     const auto l = d.laser.connection, s = d.spectrometer.connection;
-    if (l == Connection::connected || s == Connection::connected) d.connection = Connection::connected;
-    else if (l == Connection::connecting || s == Connection::connecting) d.connection = Connection::connecting;
-    else if (l == Connection::failed || s == Connection::failed) d.connection = Connection::failed;
-    else d.connection = Connection::disconnected;
+    if (l == Connection::connected || s == Connection::connected)
+      d.connection = Connection::connected;
+    else if (l == Connection::connecting || s == Connection::connecting)
+      d.connection = Connection::connecting;
+    else if (l == Connection::failed || s == Connection::failed)
+      d.connection = Connection::failed;
+    else
+      d.connection = Connection::disconnected;
     d.uri = d.laser.uri;
     if (!d.spectrometer.uri.empty()) d.uri += (d.uri.empty() ? "" : ", ") + d.spectrometer.uri;
     if (!d.power_meter.uri.empty()) d.uri += (d.uri.empty() ? "" : ", ") + d.power_meter.uri;

@@ -18,13 +18,13 @@
 namespace ramanbench::core::series {
 
 struct SeriesOptions {
-  std::optional<std::uint64_t> frames{};               // stop once the file holds this many frames, and/or
-  std::optional<std::chrono::milliseconds> duration{}; // after this long (steady clock); one is required
-  std::chrono::microseconds integration{1000};         // set on the device before the first frame
-  std::filesystem::path out{};                         // the series file (must not exist unless writer.resume)
-  std::optional<SeriesFormat> format{};                // default: from out's extension
-  std::optional<double> excitation_nm{};               // metadata; default: the device's own
-  std::optional<double> power_mw{};                    // metadata (the laser is driven elsewhere)
+  std::optional<std::uint64_t> frames{};                // stop once the file holds this many frames, and/or
+  std::optional<std::chrono::milliseconds> duration{};  // after this long (steady clock); one is required
+  std::chrono::microseconds integration{1000};          // set on the device before the first frame
+  std::filesystem::path out{};                          // the series file (must not exist unless writer.resume)
+  std::optional<SeriesFormat> format{};                 // default: from out's extension
+  std::optional<double> excitation_nm{};                // metadata; default: the device's own
+  std::optional<double> power_mw{};                     // metadata (the laser is driven elsewhere)
   instruments::AcquireOptions acquire{};
   SeriesWriterOptions writer{};
   SeriesRecorderOptions recorder{};
@@ -36,8 +36,8 @@ struct SeriesOptions {
 
 struct SeriesReport {
   std::filesystem::path path;
-  SeriesStats stats;               // stats.overflowed(): frames were dropped (see dropped_ranges)
-  std::string stop_reason;         // "frames", "duration" or "cancelled"
+  SeriesStats stats;        // stats.overflowed(): frames were dropped (see dropped_ranges)
+  std::string stop_reason;  // "frames", "duration" or "cancelled"
   std::chrono::nanoseconds elapsed{0};
   std::optional<SeriesContinuation> continued{};  // the file was resumed (writer.resume)
 };

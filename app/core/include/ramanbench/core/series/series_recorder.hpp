@@ -22,8 +22,8 @@
 namespace ramanbench::core::series {
 
 struct SeriesRecorderOptions {
-  std::size_t ring_capacity = 4096;                   // frames, the one being written included (2048 px: ~80 MiB)
-  std::chrono::milliseconds flush_interval{500};      // flush collected frames at least this often
+  std::size_t ring_capacity = 4096;               // frames, the one being written included (2048 px: ~80 MiB)
+  std::chrono::milliseconds flush_interval{500};  // flush collected frames at least this often
 };
 
 enum class PushOutcome { queued, dropped };

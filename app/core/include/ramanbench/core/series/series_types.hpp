@@ -17,16 +17,16 @@ namespace ramanbench::core::series {
 
 // Written once per series: HDF5 root attributes and the /x dataset, or the CSV header.
 struct SeriesMetadata {
-  std::string instrument;             // "Ocean Optics USB2000+"
+  std::string instrument;  // "Ocean Optics USB2000+"
   std::string serial;
   double integration_ms = 0;
   std::optional<double> excitation_nm;
   std::optional<double> power_mw;
-  std::string start_time_utc;         // ISO 8601, "2026-12-14T22:31:05.123Z"
-  std::string software_version;       // k_software when left empty
-  std::vector<double> x;              // one value per pixel
-  std::string x_unit = "nm";          // unit of x ("nm", "cm-1", "pixel")
-  bool store_raw = true;              // HDF5: also keep the raw uint16 counts in /raw
+  std::string start_time_utc;    // ISO 8601, "2026-12-14T22:31:05.123Z"
+  std::string software_version;  // k_software when left empty
+  std::vector<double> x;         // one value per pixel
+  std::string x_unit = "nm";     // unit of x ("nm", "cm-1", "pixel")
+  bool store_raw = true;         // HDF5: also keep the raw uint16 counts in /raw
 
   [[nodiscard]] std::size_t pixel_count() const { return x.size(); }
 };
@@ -34,8 +34,8 @@ struct SeriesMetadata {
 // One frame on its way to disk. `raw` is empty or has pixel_count values; `counts` always has
 // pixel_count values (the averaged, corrected spectrum the driver returned).
 struct SeriesFrameView {
-  std::uint64_t seq = 0;              // 0-based, in acquisition order; gaps are drops
-  double t_s = 0;                     // seconds since the series started (host steady clock)
+  std::uint64_t seq = 0;  // 0-based, in acquisition order; gaps are drops
+  double t_s = 0;         // seconds since the series started (host steady clock)
   std::span<const std::uint16_t> raw;
   std::span<const double> counts;
 };
@@ -51,9 +51,9 @@ struct SeriesStats {
   std::uint64_t frames_written = 0;   // handed to the writer and flushed to the file
   std::uint64_t frames_dropped = 0;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> dropped_ranges;  // [first, last]
-  std::size_t max_ring_fill = 0;      // most frames waiting at once
+  std::size_t max_ring_fill = 0;                                        // most frames waiting at once
   std::size_t ring_capacity = 0;
-  std::uint64_t bytes_written = 0;    // size of the file as last flushed
+  std::uint64_t bytes_written = 0;  // size of the file as last flushed
   [[nodiscard]] bool overflowed() const { return frames_dropped > 0; }
 };
 

@@ -42,10 +42,10 @@ namespace ramanbench::core::series {
 
 // What a resumed file already held when its writer opened it.
 struct SeriesContinuation {
-  std::uint64_t frames = 0;        // complete frames kept from the earlier run(s)
-  std::uint64_t rows_cut = 0;      // incomplete rows a crash left after them, removed
-  std::string start_time_utc;      // the file's own: timestamps go on counting from it
-  double last_t_s = 0;             // timestamp of the last frame kept (0 when none)
+  std::uint64_t frames = 0;    // complete frames kept from the earlier run(s)
+  std::uint64_t rows_cut = 0;  // incomplete rows a crash left after them, removed
+  std::string start_time_utc;  // the file's own: timestamps go on counting from it
+  double last_t_s = 0;         // timestamp of the last frame kept (0 when none)
 };
 
 class SeriesWriter {

@@ -21,14 +21,14 @@ struct SweepSpectrum {
   double excitation_nm = 0;
   int repeat = 0;
   std::vector<double> shift_cm1;
-  std::vector<double> corrected;          // baseline-corrected counts
-  double noise_sigma = 0;                 // of `corrected`, > 0
-  std::vector<double> peak_shifts_cm1;    // the pipeline's detected peaks
-  std::vector<double> peak_heights;       // fitted amplitude where fitted, else the height
-  std::vector<double> peak_snr;           // one per peak
+  std::vector<double> corrected;        // baseline-corrected counts
+  double noise_sigma = 0;               // of `corrected`, > 0
+  std::vector<double> peak_shifts_cm1;  // the pipeline's detected peaks
+  std::vector<double> peak_heights;     // fitted amplitude where fitted, else the height
+  std::vector<double> peak_snr;         // one per peak
   double integration_ms = 0;
-  double power_mw = 0;                    // laser power (at the sample when measured)
-  std::string simulated_sample;           // the simulator's sample model, when a sim: unit took it
+  double power_mw = 0;           // laser power (at the sample when measured)
+  std::string simulated_sample;  // the simulator's sample model, when a sim: unit took it
 };
 
 struct SweepOptions {
@@ -43,10 +43,10 @@ struct SweepOptions {
 
 struct BandAtExcitation {
   double shift_cm1 = 0;
-  double height_counts = 0;        // mean over repeats of the band's detected peak (fit amplitude)
-  double height_sd_counts = 0;     // spread over repeats (0 for one repeat)
-  double rate_counts_per_mw_s = 0; // height / (power x integration): comparable across excitations
-  double snr = 0;                  // mean of height / noise sigma
+  double height_counts = 0;         // mean over repeats of the band's detected peak (fit amplitude)
+  double height_sd_counts = 0;      // spread over repeats (0 for one repeat)
+  double rate_counts_per_mw_s = 0;  // height / (power x integration): comparable across excitations
+  double snr = 0;                   // mean of height / noise sigma
   bool detected = false;
 };
 
@@ -73,7 +73,7 @@ struct ClaimCheck {
   double gain_vs_325_percent = 0;  // rate at 1100 nm over rate at 325 nm, minus 1
   double gain_vs_735_percent = 0;
   double sigma_vs_325_percent = 0, sigma_vs_735_percent = 0;  // 1 sigma, from the repeat spread
-  double uncertainty_percent = 0;  // the larger of the two sigmas
+  double uncertainty_percent = 0;                             // the larger of the two sigmas
   Verdict verdict_vs_325 = Verdict::inconclusive, verdict_vs_735 = Verdict::inconclusive;
   Verdict verdict = Verdict::inconclusive;  // contradicted if either is, supported if both are
 };
