@@ -46,6 +46,8 @@ function(ramanbench_module name)
       get_filename_component(_stem ${_t} NAME_WE)
       set(_exe ramanbench_${name}_${_stem})
       add_executable(${_exe} ${_t})
+      # A module's unit tests see its internal headers (src/) as well as its public ones.
+      target_include_directories(${_exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
       target_link_libraries(${_exe} PRIVATE ramanbench_${name} ramanbench_options
                             ramanbench_test_support ${ARG_TEST_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
       gtest_discover_tests(${_exe}

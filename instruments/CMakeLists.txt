@@ -19,5 +19,12 @@ if(RAMANBENCH_BUILD_TESTS)
   expect_exit_test(instruments.sim_include_check_detects ${CMAKE_COMMAND} instruments 60 1
                    COMMAND -DINCLUDE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/include -DSRC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/test
                            -DFILES=sim_include_fixture/leaky_sim.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/test/sim_include_check.cmake
-                   OUTPUT "leaky_sim_table.hpp includes ramanbench/instruments/wasatch_model.hpp")
+                   OUTPUT "leaky_sim_table.hpp includes spectrometer/wasatch_model.hpp")
 endif()
+
+# For the tests outside this folder that drive a driver or simulator directly (tests/usb,
+# tests/hid, tests/camera, the benchmarks): the internal headers in src/ as well. Nothing in app/
+# links it; app/ sees only include/.
+add_library(ramanbench_instruments_internals INTERFACE)
+target_include_directories(ramanbench_instruments_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ramanbench_instruments_internals INTERFACE ramanbench::instruments)

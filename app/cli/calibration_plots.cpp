@@ -48,11 +48,7 @@ core::Chart parameter_chart(const cal::CascadeResult& r, const cal::CalibrationR
   for (std::size_t k = 0; k < r.value.size(); ++k) {
     const double t = r.shots[k].t_s - t0;
     const double v = (r.value[k][i] - ref) * scale, s = r.sigma[k][i] * std::abs(scale);
-    band.x.push_back(t);
-    band.lo.push_back(v - s);
-    band.hi.push_back(v + s);
-    est.x.push_back(t);
-    est.y.push_back(v);
+    core::add_estimate_point(est, band, t, v, s);
   }
   c.bands.push_back(band);
   c.series.push_back(est);

@@ -7,9 +7,9 @@
 
 #include "cli/commands.hpp"
 #include "cli/ins_plots.hpp"
-#include "ramanbench/calibration/ins_outage_eval.hpp"
-#include "ramanbench/calibration/ins_trajectory_csv.hpp"
-#include "ramanbench/calibration/raw_log_reader.hpp"
+#include "ramanbench/calibration/ins/ins_outage_eval.hpp"
+#include "ramanbench/calibration/ins/ins_trajectory_csv.hpp"
+#include "ramanbench/calibration/ins/raw_log_reader.hpp"
 #include "ramanbench/calibration/trajectory.hpp"
 #include "ramanbench/base/atomic_file.hpp"
 

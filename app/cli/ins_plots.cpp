@@ -123,16 +123,8 @@ Result<void> write_ins_errors_png(const std::filesystem::path& path, const InsRu
         const double t = r.t_s - run.rows.front().t_s;
         const double bg = r.gyro_bias_rad_s[i] * deg_h, sg = r.gyro_bias_sigma_rad_s[i] * deg_h;
         const double ba = r.accel_bias_m_s2[i], sa = r.accel_bias_sigma_m_s2[i];
-        gs.x.push_back(t);
-        gs.y.push_back(bg);
-        gb.x.push_back(t);
-        gb.lo.push_back(bg - sg);
-        gb.hi.push_back(bg + sg);
-        as.x.push_back(t);
-        as.y.push_back(ba);
-        ab.x.push_back(t);
-        ab.lo.push_back(ba - sa);
-        ab.hi.push_back(ba + sa);
+        core::add_estimate_point(gs, gb, t, bg, sg);
+        core::add_estimate_point(as, ab, t, ba, sa);
       }
       g.series.push_back(gs);
       g.bands.push_back(gb);

@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "ramanbench/calibration/ins_outage_eval.hpp"
+#include "ramanbench/calibration/ins/ins_outage_eval.hpp"
 #include "ramanbench/base/error.hpp"
 
 namespace ramanbench::cli {

@@ -8,7 +8,7 @@
 #include <span>
 #include <string>
 
-#include "ramanbench/calibration/orientation_eval.hpp"
+#include "ramanbench/calibration/ins/orientation_eval.hpp"
 #include "ramanbench/base/error.hpp"
 
 namespace ramanbench::cli {

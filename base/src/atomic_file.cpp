@@ -30,21 +30,6 @@ struct Fd {
   }
 };
 
-Result<void> write_all(int fd, std::string_view content, const std::filesystem::path& path) {
-  const char* p = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return fail(Errc::io_error, fmt::format("{}: write failed: {}", path.string(), errno_text(errno)));
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  return {};
-}
-
 // The file a path finally names: symlinks followed (relative ones against their own folder),
 // the last component allowed not to exist yet.
 std::filesystem::path final_target(std::filesystem::path p) {
@@ -60,6 +45,21 @@ std::filesystem::path final_target(std::filesystem::path p) {
 bool process_running(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
 
 }  // namespace
+
+Result<void> write_all(int fd, std::string_view content, const std::filesystem::path& path) {
+  const char* p = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return fail(Errc::io_error, fmt::format("{}: write failed: {}", path.string(), errno_text(errno)));
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  return {};
+}
 
 std::filesystem::path temp_path_for(const std::filesystem::path& target) {
   static thread_local std::mt19937 rng{std::random_device{}()};

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "ramanbench/calibration/earth_model.hpp"
+#include "ramanbench/calibration/ins/earth_model.hpp"
 
 namespace ramanbench::calibration::ins {
 namespace {

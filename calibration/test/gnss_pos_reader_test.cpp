@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "ramanbench/calibration/earth_model.hpp"
-#include "ramanbench/calibration/gnss_pos_reader.hpp"
-#include "ramanbench/calibration/imu_text_reader.hpp"
+#include "ramanbench/calibration/ins/earth_model.hpp"
+#include "ramanbench/calibration/ins/gnss_pos_reader.hpp"
+#include "ramanbench/calibration/ins/imu_text_reader.hpp"
 
 namespace ramanbench::calibration::ins {
 namespace {

@@ -8,7 +8,7 @@
 #include <fmt/core.h>
 #include <limits>
 
-#include "ramanbench/calibration/ins_pipeline.hpp"
+#include "ramanbench/calibration/ins/ins_pipeline.hpp"
 #include "ramanbench/test_support.hpp"
 
 namespace ramanbench::calibration::ins {

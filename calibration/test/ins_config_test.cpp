@@ -1,8 +1,8 @@
 // `--config FILE` reader: every key type, comments, and errors naming the line.
 #include <gtest/gtest.h>
 
-#include "ramanbench/calibration/ins_config.hpp"
-#include "ramanbench/calibration/ins_pipeline.hpp"
+#include "ramanbench/calibration/ins/ins_config.hpp"
+#include "ramanbench/calibration/ins/ins_pipeline.hpp"
 
 namespace ramanbench::calibration::ins {
 namespace {

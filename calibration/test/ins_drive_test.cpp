@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ramanbench/calibration/ins_outage_eval.hpp"
+#include "ramanbench/calibration/ins/ins_outage_eval.hpp"
 #include "ramanbench/test_support.hpp"
 
 namespace ramanbench::calibration::ins {

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <random>
 
-#include "ramanbench/calibration/ins_filter.hpp"
-#include "ramanbench/calibration/ins_mechanization.hpp"
+#include "ramanbench/calibration/ins/ins_filter.hpp"
+#include "ramanbench/calibration/ins/ins_mechanization.hpp"
 
 namespace ramanbench::calibration::ins {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "ramanbench/calibration/earth_model.hpp"
-#include "ramanbench/calibration/ins_mechanization.hpp"
+#include "ramanbench/calibration/ins/earth_model.hpp"
+#include "ramanbench/calibration/ins/ins_mechanization.hpp"
 
 namespace ramanbench::calibration::ins {
 namespace {

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "ramanbench/calibration/raw_log_reader.hpp"
+#include "ramanbench/calibration/ins/raw_log_reader.hpp"
 #include "ramanbench/base/atomic_file.hpp"
 #include "ramanbench/test_support.hpp"
 

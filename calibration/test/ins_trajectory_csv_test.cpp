@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "ramanbench/calibration/ins_trajectory_csv.hpp"
+#include "ramanbench/calibration/ins/ins_trajectory_csv.hpp"
 
 namespace ramanbench::calibration::ins {
 namespace {

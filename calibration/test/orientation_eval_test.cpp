@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "ramanbench/calibration/earth_model.hpp"
-#include "ramanbench/calibration/orientation_eval.hpp"
+#include "ramanbench/calibration/ins/earth_model.hpp"
+#include "ramanbench/calibration/ins/orientation_eval.hpp"
 
 namespace ramanbench::calibration::ins {
 namespace {

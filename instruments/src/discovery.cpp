@@ -8,10 +8,10 @@
 #include <cstdio>
 #include <system_error>
 
-#include "ramanbench/instruments/ocean_model.hpp"
+#include "spectrometer/ocean_model.hpp"
 #include "ramanbench/instruments/power_meter_hid.hpp"
 #include "ramanbench/instruments/usb_transport.hpp"
-#include "ramanbench/instruments/wasatch_model.hpp"
+#include "spectrometer/wasatch_model.hpp"
 #include "ramanbench/base/config_table.hpp"
 
 namespace ramanbench::instruments {

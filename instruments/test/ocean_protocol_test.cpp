@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "ramanbench/instruments/ocean_spectrometer.hpp"
+#include "spectrometer/ocean_spectrometer.hpp"
 #include "ramanbench/instruments/sim_spectro_device.hpp"
 
 using namespace ramanbench;

@@ -8,7 +8,7 @@
 #include <numeric>
 
 #include "ramanbench/instruments/laser_sim_device.hpp"
-#include "ramanbench/instruments/power_meter_codec.hpp"
+#include "power/power_meter_codec.hpp"
 #include "ramanbench/instruments/power_meter_hid.hpp"
 #include "ramanbench/instruments/power_meter_sim.hpp"
 

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <vector>
 
-#include "ramanbench/instruments/power_meter_codec.hpp"
+#include "power/power_meter_codec.hpp"
 
 using namespace ramanbench;
 using namespace ramanbench::instruments;

@@ -6,7 +6,7 @@
 #include <algorithm>
 
 #include "ramanbench/instruments/power_meter_hid.hpp"
-#include "ramanbench/instruments/power_meter_regulate.hpp"
+#include "power/power_meter_regulate.hpp"
 #include "ramanbench/instruments/power_meter_sim.hpp"
 
 using namespace ramanbench;

@@ -7,12 +7,12 @@
 
 #include <fstream>
 
-#include "ramanbench/instruments/ocean_spectrometer.hpp"
+#include "spectrometer/ocean_spectrometer.hpp"
 #include "ramanbench/instruments/power_meter_hid.hpp"
 #include "ramanbench/instruments/power_meter_sim.hpp"
 #include "ramanbench/instruments/sim_spectro_device.hpp"
 #include "ramanbench/instruments/usb_trace.hpp"
-#include "ramanbench/instruments/wasatch_spectrometer.hpp"
+#include "spectrometer/wasatch_spectrometer.hpp"
 #include "ramanbench/test_support.hpp"
 
 using namespace ramanbench;

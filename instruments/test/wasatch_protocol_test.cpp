@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "ramanbench/instruments/sim_spectro_device.hpp"
-#include "ramanbench/instruments/wasatch_spectrometer.hpp"
+#include "spectrometer/wasatch_spectrometer.hpp"
 
 using namespace ramanbench;
 using namespace ramanbench::instruments;

@@ -56,6 +56,7 @@ struct Avx2Vec {
 #include "banded_lanes_impl.hpp"
 #include "banded_lapack_lanes_impl.hpp"
 #include "whittaker_lanes_impl.hpp"
+#include "lane_kernel_table.hpp"
 
 namespace ramanbench::spectra::detail {
 namespace {
@@ -82,23 +83,7 @@ inline __attribute__((always_inline)) Avx2Vec::reg Avx2Vec::exp(reg x) {
 }
 
 const LaneKernels* avx2_kernels_unchecked() {
-  using V = Avx2Vec;
-  constexpr int batch_g = 4;
-  constexpr int part_g = 2;
-  static const LaneKernels table = {
-      WhittakerBackend::avx2,
-      V::width,
-      V::width * batch_g,
-      &batch_forward<V, batch_g>,
-      &batch_backward<V, batch_g>,
-      &batch_lapack<V, batch_g>,
-      {V::width * part_g, &interior_forward<V, part_g>, &interior_tips<V, part_g>, &interior_solve<V, part_g>},
-      &neg_stats<V>,
-      &neg_moments<V>,
-      &weights_asls<V>,
-      &weights_logistic<V>,
-      &weights_airpls<V>,
-  };
+  static const LaneKernels table = make_lane_kernels<Avx2Vec, 4, 2>(WhittakerBackend::avx2);
   return &table;
 }
 

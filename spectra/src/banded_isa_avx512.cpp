@@ -65,6 +65,7 @@ struct Avx512Vec {
 #include "banded_lanes_impl.hpp"
 #include "banded_lapack_lanes_impl.hpp"
 #include "whittaker_lanes_impl.hpp"
+#include "lane_kernel_table.hpp"
 
 namespace ramanbench::spectra::detail {
 namespace {
@@ -81,23 +82,7 @@ inline __attribute__((always_inline)) Avx512Vec::reg Avx512Vec::exp(reg x) {
 }
 
 const LaneKernels* avx512_kernels_unchecked() {
-  using V = Avx512Vec;
-  constexpr int batch_g = 2;
-  constexpr int part_g = 2;
-  static const LaneKernels table = {
-      WhittakerBackend::avx512,
-      V::width,
-      V::width * batch_g,
-      &batch_forward<V, batch_g>,
-      &batch_backward<V, batch_g>,
-      &batch_lapack<V, batch_g>,
-      {V::width * part_g, &interior_forward<V, part_g>, &interior_tips<V, part_g>, &interior_solve<V, part_g>},
-      &neg_stats<V>,
-      &neg_moments<V>,
-      &weights_asls<V>,
-      &weights_logistic<V>,
-      &weights_airpls<V>,
-  };
+  static const LaneKernels table = make_lane_kernels<Avx512Vec, 2, 2>(WhittakerBackend::avx512);
   return &table;
 }
 

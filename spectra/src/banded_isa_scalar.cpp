@@ -45,27 +45,12 @@ struct ScalarVec {
 #include "banded_lanes_impl.hpp"
 #include "banded_lapack_lanes_impl.hpp"
 #include "whittaker_lanes_impl.hpp"
+#include "lane_kernel_table.hpp"
 
 namespace ramanbench::spectra::detail {
 
 const LaneKernels& scalar_kernels() {
-  using V = ScalarVec;
-  constexpr int batch_g = 4;
-  constexpr int part_g = 8;
-  static const LaneKernels table = {
-      WhittakerBackend::scalar,
-      V::width,
-      V::width * batch_g,
-      &batch_forward<V, batch_g>,
-      &batch_backward<V, batch_g>,
-      &batch_lapack<V, batch_g>,
-      {V::width * part_g, &interior_forward<V, part_g>, &interior_tips<V, part_g>, &interior_solve<V, part_g>},
-      &neg_stats<V>,
-      &neg_moments<V>,
-      &weights_asls<V>,
-      &weights_logistic<V>,
-      &weights_airpls<V>,
-  };
+  static const LaneKernels table = make_lane_kernels<ScalarVec, 4, 8>(WhittakerBackend::scalar);
   return table;
 }
 

@@ -2,9 +2,6 @@
 # SIGTERM, the interlock opening on `ramanbench sim laser`, a full disk (a small tmpfs, when
 # the test may mount one) and an output folder that cannot be created. Each test starts the
 # processes it needs and stops them by their own pid.
-if(NOT TARGET ramanbench_instruments OR NOT TARGET ramanbench)
-  return()
-endif()
 add_executable(ramanbench_acquire_process_test acquire_process_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../laser/laser_process.cpp)
 target_include_directories(ramanbench_acquire_process_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../laser)
 target_link_libraries(ramanbench_acquire_process_test PRIVATE ramanbench::core ramanbench::instruments ramanbench_test_support

@@ -6,7 +6,7 @@
 
 #include <optional>
 
-#include "ramanbench/calibration/ins_pipeline.hpp"
+#include "ramanbench/calibration/ins/ins_pipeline.hpp"
 #include "ramanbench/test_support.hpp"
 
 namespace {

@@ -5,9 +5,9 @@
 // libusb path under umockdev is measured by ramanbench-usb-bench (tests/usb).
 #include <benchmark/benchmark.h>
 
-#include "ramanbench/instruments/ocean_spectrometer.hpp"
+#include "spectrometer/ocean_spectrometer.hpp"
 #include "ramanbench/instruments/sim_spectro_device.hpp"
-#include "ramanbench/instruments/wasatch_spectrometer.hpp"
+#include "spectrometer/wasatch_spectrometer.hpp"
 
 using namespace ramanbench::instruments;
 using namespace std::chrono_literals;

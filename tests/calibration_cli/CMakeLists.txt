@@ -1,14 +1,12 @@
 # Command-line tests of `simulate-ai` and `calibrate` on the shipped scenarios and trajectory
 # (they run the real binary), and a unit test of the calibrate command's plots.
 
-if(TARGET ramanbench_cli)
-  add_executable(ramanbench_calibration_cli_plots_test plots_test.cpp)
-  target_link_libraries(ramanbench_calibration_cli_plots_test PRIVATE ramanbench_cli ramanbench_test_support
-                        ramanbench_options GTest::gtest GTest::gtest_main)
-  target_compile_definitions(ramanbench_calibration_cli_plots_test PRIVATE RAMANBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(ramanbench_calibration_cli_plots_test PROPERTIES LABELS "calibration;calibration_cli"
-                       DISCOVERY_TIMEOUT 60)
-endif()
+add_executable(ramanbench_calibration_cli_plots_test plots_test.cpp)
+target_link_libraries(ramanbench_calibration_cli_plots_test PRIVATE ramanbench_cli ramanbench_test_support
+                      ramanbench_options GTest::gtest GTest::gtest_main)
+target_compile_definitions(ramanbench_calibration_cli_plots_test PRIVATE RAMANBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(ramanbench_calibration_cli_plots_test PROPERTIES LABELS "calibration;calibration_cli"
+                     DISCOVERY_TIMEOUT 60)
 
 set(_assets ${CMAKE_SOURCE_DIR}/assets)
 set(_data ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -1,17 +1,10 @@
 # Camera spectrometer tests (ctest label `camera`): the simulated camera behind the FrameSource
 # seam, frames written to a temporary folder and read back through cv::VideoCapture's image
 # sequence path, the calibration file, the lamp and polystyrene checks, and the command line.
-if(NOT TARGET ramanbench_instruments)
-  return()
-endif()
-
 foreach(_t camera_band_test camera_file_test camera_pipeline_test)
-  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_t}.cpp)
-    continue()
-  endif()
   add_executable(ramanbench_${_t} ${_t}.cpp)
   target_include_directories(ramanbench_${_t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(ramanbench_${_t} PRIVATE ramanbench::instruments ramanbench_options ramanbench_test_support
+  target_link_libraries(ramanbench_${_t} PRIVATE ramanbench_instruments_internals ramanbench_options ramanbench_test_support
                         GTest::gtest GTest::gtest_main)
   gtest_discover_tests(ramanbench_${_t} TEST_PREFIX "camera." PROPERTIES LABELS "camera;instruments" TIMEOUT 300
                        DISCOVERY_TIMEOUT 60)
@@ -19,7 +12,7 @@ endforeach()
 
 # Frames for the command-line tests, rendered at test time (fixture) and read back by the CLI.
 add_executable(ramanbench-camera-frames camera_frames_main.cpp)
-target_link_libraries(ramanbench-camera-frames PRIVATE ramanbench::instruments ramanbench_options)
+target_link_libraries(ramanbench-camera-frames PRIVATE ramanbench_instruments_internals ramanbench_options)
 
 if(NOT TARGET ramanbench)
   return()

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "ramanbench/instruments/camera_sim.hpp"
+#include "camera/camera_sim.hpp"
 #include "ramanbench/base/assets.hpp"
 #include "ramanbench/base/atomic_file.hpp"
 

@@ -11,7 +11,7 @@
 #include <numeric>
 #include <vector>
 
-#include "ramanbench/instruments/camera_sim.hpp"
+#include "camera/camera_sim.hpp"
 #include "ramanbench/base/assets.hpp"
 #include "ramanbench/instruments/camera_spectrometer.hpp"
 

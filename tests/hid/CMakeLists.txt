@@ -22,7 +22,7 @@ if(TARGET ramanbench)
   endforeach()
 endif()
 
-if(NOT UMOCKDEV_FOUND OR NOT UMOCKDEV_WRAPPER OR NOT TARGET ramanbench_instruments)
+if(NOT UMOCKDEV_FOUND OR NOT UMOCKDEV_WRAPPER)
   # cmake/Dependencies.cmake said so (an error under CI=true)
   return()
 endif()
@@ -30,7 +30,7 @@ endif()
 add_executable(ramanbench_hid_e2e_test hid_e2e_test.cpp hid_mock.cpp)
 target_include_directories(ramanbench_hid_e2e_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(ramanbench_hid_e2e_test PRIVATE RAMANBENCH_BINARY="$<TARGET_FILE:ramanbench>")
-target_link_libraries(ramanbench_hid_e2e_test PRIVATE ramanbench::instruments PkgConfig::UMOCKDEV ramanbench_options
+target_link_libraries(ramanbench_hid_e2e_test PRIVATE ramanbench_instruments_internals PkgConfig::UMOCKDEV ramanbench_options
                       GTest::gtest util)
 add_dependencies(ramanbench_hid_e2e_test ramanbench)
 

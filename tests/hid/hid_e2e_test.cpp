@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "hid_mock.hpp"
-#include "ramanbench/instruments/power_meter_codec.hpp"
+#include "power/power_meter_codec.hpp"
 #include "ramanbench/instruments/power_meter_hid.hpp"
 
 using namespace ramanbench;

@@ -24,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-#include "ramanbench/instruments/power_meter_codec.hpp"
+#include "power/power_meter_codec.hpp"
 
 namespace ramanbench::hidtest {
 

@@ -1,8 +1,5 @@
 # Process-level laser tests: `ramanbench sim laser`, `ramanbench laser`, mbpoll and a pymodbus
 # server, each started by the test on 127.0.0.1 (ephemeral ports) and stopped by its own pid.
-if(NOT TARGET ramanbench_instruments OR NOT TARGET ramanbench)
-  return()
-endif()
 # pymodbus (the third-party server) in Debian's python3, with the serial modules it imports.
 set(_pymodbus_python "")
 if(RAMANBENCH_PYTHON3)

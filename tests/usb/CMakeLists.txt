@@ -40,14 +40,14 @@ if(TARGET ramanbench)
                    MAX_LINES 1 STDERR "wasatch_wp785_cooled.eeprom: an Ocean EEPROM dump is 340 bytes")
 endif()
 
-if(NOT UMOCKDEV_FOUND OR NOT UMOCKDEV_WRAPPER OR NOT TARGET ramanbench_instruments)
+if(NOT UMOCKDEV_FOUND OR NOT UMOCKDEV_WRAPPER)
   # cmake/Dependencies.cmake said so (an error under CI=true)
   return()
 endif()
 
 add_library(ramanbench_usb_mock STATIC usb_mock.cpp)
 target_include_directories(ramanbench_usb_mock PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ramanbench_usb_mock PUBLIC ramanbench::instruments PkgConfig::UMOCKDEV PRIVATE ramanbench_options)
+target_link_libraries(ramanbench_usb_mock PUBLIC ramanbench_instruments_internals PkgConfig::UMOCKDEV PRIVATE ramanbench_options)
 
 add_executable(ramanbench_usb_e2e_test usb_e2e_test.cpp)
 target_compile_definitions(ramanbench_usb_e2e_test PRIVATE RAMANBENCH_USB_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

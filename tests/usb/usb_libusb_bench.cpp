@@ -7,8 +7,8 @@
 
 #include <cstdio>
 
-#include "ramanbench/instruments/ocean_spectrometer.hpp"
-#include "ramanbench/instruments/wasatch_spectrometer.hpp"
+#include "spectrometer/ocean_spectrometer.hpp"
+#include "spectrometer/wasatch_spectrometer.hpp"
 #include "usb_mock.hpp"
 
 using namespace ramanbench::instruments;

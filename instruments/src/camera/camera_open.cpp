@@ -6,7 +6,7 @@
 #include <fmt/core.h>
 #include <map>
 
-#include "ramanbench/instruments/camera_sim.hpp"
+#include "camera/camera_sim.hpp"
 #include "ramanbench/base/assets.hpp"
 #include "ramanbench/instruments/camera_spectrometer.hpp"
 #include "ramanbench/instruments/usb_uri.hpp"

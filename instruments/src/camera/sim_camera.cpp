@@ -3,7 +3,7 @@
 // curved) band, lines tilted/smiled across it, black level, shot and read noise, saturation —
 // and behaves like a V4L2 camera: frames at the exposure cadence, four already queued when the
 // exposure changes, exposure quantised to 100 us as V4L2's absolute exposure is.
-#include "ramanbench/instruments/camera_sim.hpp"
+#include "camera/camera_sim.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // HID power-meter discovery for `ramanbench devices` and the udev rule for their hidraw nodes.
 #include <cstdio>
 
-#include "ramanbench/instruments/power_meter_codec.hpp"
+#include "power/power_meter_codec.hpp"
 #include "ramanbench/instruments/power_meter_hid.hpp"
 
 namespace ramanbench::instruments {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "ramanbench/instruments/device_uri.hpp"
-#include "ramanbench/instruments/power_meter_codec.hpp"
+#include "power/power_meter_codec.hpp"
 #include "ramanbench/instruments/power_meter_hid.hpp"
 #include "ramanbench/instruments/power_meter_sim.hpp"
 #include "ramanbench/instruments/usb_trace.hpp"

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "ramanbench/instruments/power_meter_regulate.hpp"
+#include "power/power_meter_regulate.hpp"
 
 namespace ramanbench::instruments {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "ramanbench/instruments/power_meter_codec.hpp"
+#include "power/power_meter_codec.hpp"
 
 namespace ramanbench::instruments {
 

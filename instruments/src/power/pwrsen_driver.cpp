@@ -3,7 +3,7 @@
 // at the poll interval on the driver's clock. One owner per device handle: not thread-safe.
 #include <cstdio>
 
-#include "ramanbench/instruments/power_meter_codec.hpp"
+#include "power/power_meter_codec.hpp"
 #include "ramanbench/instruments/power_meter_hid.hpp"
 #include "ramanbench/spectra/spectrum.hpp"
 

@@ -1,3 +1,3 @@
 // Reaches a driver header through another header.
 #pragma once
-#include "ramanbench/instruments/wasatch_model.hpp"
+#include "spectrometer/wasatch_model.hpp"

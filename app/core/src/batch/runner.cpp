@@ -18,6 +18,7 @@
 
 #include "ramanbench/core/batch/journal.hpp"
 #include "ramanbench/core/chart.hpp"
+#include "ramanbench/core/laser_session.hpp"
 #include "ramanbench/core/laser_worker.hpp"
 #include "ramanbench/core/processing_outputs.hpp"
 #include "ramanbench/core/series/run_series.hpp"
@@ -44,52 +45,6 @@ struct Fault {
   bool stopped = false;  // a stop request rather than a failure
 };
 
-class LaserControl {
- public:
-  LaserControl(LaserWorker& worker, std::stop_token stop) : worker_(worker), stop_(std::move(stop)) {}
-
-  Result<void> command(LaserCommandKind kind, double value = 0) {
-    worker_.renew_lease();
-    auto f = worker_.submit(kind, value);
-    while (f.wait_for(20ms) != std::future_status::ready) worker_.renew_lease();
-    return f.get();
-  }
-  std::shared_ptr<const LaserSnapshot> snapshot() const { return worker_.snapshot(); }
-  void renew() { worker_.renew_lease(); }
-
-  // Waits (renewing the lease) until pred(snapshot) holds; a fresh poll is awaited first so a
-  // snapshot from before the last command never satisfies it.
-  template <class Pred>
-  Result<void> wait_for(Pred pred, std::chrono::milliseconds timeout, std::string_view what) {
-    const auto deadline = Clock::now() + timeout;
-    const auto first_poll = worker_.snapshot()->polls;
-    for (;;) {
-      worker_.renew_lease();
-      const auto s = worker_.snapshot();
-      if (s->polls > first_poll && pred(*s)) return {};
-      if (stop_.stop_requested()) return fail(Errc::cancelled, "stopped by request");
-      if (Clock::now() >= deadline)
-        return fail(Errc::timeout, fmt::format("laser did not {} within {} ms", what, timeout.count()));
-      std::this_thread::sleep_for(200us);
-    }
-  }
-
-  // Sleeps for `d`, renewing the lease and watching for a stop request.
-  Result<void> pause(std::chrono::milliseconds d) {
-    const auto deadline = Clock::now() + d;
-    while (Clock::now() < deadline) {
-      worker_.renew_lease();
-      if (stop_.stop_requested()) return fail(Errc::cancelled, "stopped by request");
-      std::this_thread::sleep_for(std::min<Clock::duration>(deadline - Clock::now(), 20ms));
-    }
-    return {};
-  }
-
- private:
-  LaserWorker& worker_;
-  std::stop_token stop_;
-};
-
 std::string emission_fault(const LaserSnapshot& s) {
   std::string why = s.shutdown_reason.empty() ? s.last_error : s.shutdown_reason;
   if (s.status.fault_bits != 0) why += fmt::format(" (faults: {})", instruments::describe_faults(s.status.fault_bits));
@@ -104,7 +59,7 @@ struct Runner {
   RunReport report;
   std::vector<Step> steps;
   std::unique_ptr<LaserWorker> worker;
-  std::unique_ptr<LaserControl> laser;
+  std::unique_ptr<LaserSession> laser;
   std::map<std::string, std::unique_ptr<instruments::Spectrometer>> spectrometers;
   // Power at the sample: the front end's reader, else the plan's power meter (which follows
   // the laser when simulated).
@@ -202,7 +157,7 @@ struct Runner {
     worker = std::make_unique<LaserWorker>(std::move(*l), instruments::SteadyClock::instance(), wo);
     if (auto s = worker->start(); !s)
       return fail(s.error().code, fmt::format("laser '{}': {}", plan.instruments.laser_uri, s.error().message));
-    laser = std::make_unique<LaserControl>(*worker, opt.stop);
+    laser = std::make_unique<LaserSession>(*worker, opt.stop);
     return {};
   }
 
@@ -526,17 +481,8 @@ struct Runner {
     if (at_sample) m.extra["power_at_sample_mw"] = spectra::format_double(*at_sample);
     if (auto t = (*dev)->detector_temperature_c()) m.detector_temperature_c = *t;
 
-    SummaryRow row;
-    row.step = step.index;
-    row.sample = s.name;
-    row.excitation_nm = ex.wavelength_nm;
-    row.repeat = step.repeat;
-    row.file = step.stem;
-    row.integration_ms = integration_ms;
-    row.accumulations = accumulations;
-    row.power_mw = set_power_mw;
-    row.power_at_sample_mw = at_sample;
-    row.spectrometer = m.instrument_model + " " + m.instrument_serial;
+    SummaryRow row =
+        summary_row(step, integration_ms, accumulations, at_sample, m.instrument_model + " " + m.instrument_serial);
     row.timestamp_utc = m.timestamp_utc;
 
     progress(label + ": writing");
@@ -588,18 +534,27 @@ struct Runner {
     log(fmt::format("{}: {} frames in {:.2f} s -> {}", step.stem,
                     rep->stats.frames_written + (rep->continued ? rep->continued->frames : 0),
                     std::chrono::duration<double>(rep->elapsed).count(), name));
+    SummaryRow row = summary_row(step, integration_ms, 1, at_sample,
+                                 dev.identity().model + " " + dev.identity().serial + " (" + uri + ")");
+    row.files = {name};
+    return row;
+  }
+
+  // The summary row of a step, built in this one place for single spectra and series.
+  SummaryRow summary_row(const Step& step, double integration_ms, int accumulations, std::optional<double> at_sample,
+                         std::string spectrometer) const {
+    const auto& s = plan.samples[step.sample];
     SummaryRow row;
     row.step = step.index;
     row.sample = s.name;
-    row.excitation_nm = ex.wavelength_nm;
+    row.excitation_nm = s.excitations[step.excitation].wavelength_nm;
     row.repeat = step.repeat;
     row.file = step.stem;
-    row.files = {name};
     row.integration_ms = integration_ms;
-    row.accumulations = 1;
+    row.accumulations = accumulations;
     row.power_mw = set_power_mw;
     row.power_at_sample_mw = at_sample;
-    row.spectrometer = dev.identity().model + " " + dev.identity().serial + " (" + uri + ")";
+    row.spectrometer = std::move(spectrometer);
     return row;
   }
 

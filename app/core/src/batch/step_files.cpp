@@ -17,19 +17,10 @@ Result<void> StepFiles::put(const std::string& name, std::string_view content) {
   const auto tmp = temp_path_for(target);  // .NAME.tmp-PID-RANDOM, as every writer names them
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) return fail(Errc::io_error, fmt::format("{}: cannot create: {}", target.string(), std::strerror(errno)));
-  const char* p = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      return fail(Errc::io_error, fmt::format("{}: write failed: {}", target.string(), std::strerror(err)));
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
+  if (auto w = write_all(fd, content, target); !w) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    return w;
   }
   if (::close(fd) != 0) {
     const int err = errno;

@@ -18,6 +18,7 @@ using namespace std::chrono_literals;
 constexpr std::size_t k_max_in_flight = 8;
 
 struct InFlight {
+  LaserCommandKind kind;
   std::string what;
   std::future<Result<void>> done;
 };
@@ -88,11 +89,12 @@ void LaserControl::run(std::stop_token stop) {
   };
   auto send = [&](LaserCommandKind kind, double value, std::string what) {
     if (!s.worker) return fail_line("laser: " + what + " refused: no laser connected");
-    s.in_flight.push_back({std::move(what), s.worker->submit(kind, value)});
+    s.in_flight.push_back({kind, std::move(what), s.worker->submit(kind, value)});
   };
   auto send_safety = [&](std::string what) {
     if (!s.worker) return;
-    s.in_flight.push_back({what, s.worker->submit(LaserCommandKind::disable_emission)});
+    s.in_flight.push_back(
+        {LaserCommandKind::disable_emission, what, s.worker->submit(LaserCommandKind::disable_emission)});
     // A full worker queue refuses at once (the future is ready): keep it for a retry.
     if (s.in_flight.back().done.wait_for(0s) == std::future_status::ready) {
       auto r = s.in_flight.back().done.get();
@@ -211,13 +213,14 @@ void LaserControl::run(std::stop_token stop) {
     bool changed = false;
     while (!s.in_flight.empty() && s.in_flight.front().done.wait_for(0s) == std::future_status::ready) {
       auto r = s.in_flight.front().done.get();
+      const LaserCommandKind kind = s.in_flight.front().kind;
       const std::string what = std::move(s.in_flight.front().what);
       s.in_flight.pop_front();
       changed = true;
       if (r) {
         board_.log(LogLevel::info, "laser: " + what);
       } else {
-        if (what.rfind("armed", 0) == 0) s.operator_armed = false;
+        if (kind == LaserCommandKind::arm) s.operator_armed = false;  // the laser refused to arm
         fail_line("laser: " + what + " failed: " + r.error().message);
       }
     }

@@ -55,6 +55,15 @@ LineSeries mean_series(std::span<const SweepSpectrum> spectra, const SweepResult
   return s;
 }
 
+// The empty line of band b, labelled and coloured as in every sweep chart.
+LineSeries band_series(const SweepResult& r, std::size_t b) {
+  LineSeries s;
+  s.label = fmt::format("{:.0f} cm-1", r.bands_cm1[b]);
+  s.color = k_palette[b % k_palette.size()];
+  s.thickness_px = 2;
+  return s;
+}
+
 std::pair<double, double> padded(const SweepResult& r) {
   const double lo = r.rows.front().excitation_nm, hi = r.rows.back().excitation_nm;
   const double pad = std::max(0.06 * (hi - lo), 10.0);
@@ -85,10 +94,7 @@ std::vector<Chart> charts_of(const SweepResult& r, std::span<const SweepSpectrum
   rate.log_y = true;
   rate.x_range = padded(r);
   for (std::size_t b = 0; b < r.bands_cm1.size(); ++b) {
-    LineSeries s;
-    s.label = fmt::format("{:.0f} cm-1", r.bands_cm1[b]);
-    s.color = k_palette[b % k_palette.size()];
-    s.thickness_px = 2;
+    LineSeries s = band_series(r, b);
     for (const auto& row : r.rows)
       if (row.bands[b].detected && row.bands[b].rate_counts_per_mw_s > 0) {
         s.x.push_back(row.excitation_nm);
@@ -104,10 +110,7 @@ std::vector<Chart> charts_of(const SweepResult& r, std::span<const SweepSpectrum
   snr.y_label = "SNR (peak / noise sigma)";
   snr.x_range = padded(r);
   for (std::size_t b = 0; b < r.bands_cm1.size(); ++b) {
-    LineSeries s;
-    s.label = fmt::format("{:.0f} cm-1", r.bands_cm1[b]);
-    s.color = k_palette[b % k_palette.size()];
-    s.thickness_px = 2;
+    LineSeries s = band_series(r, b);
     for (const auto& row : r.rows) {
       s.x.push_back(row.excitation_nm);
       s.y.push_back(row.bands[b].snr);

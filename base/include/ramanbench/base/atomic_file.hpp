@@ -20,6 +20,10 @@ namespace ramanbench {
 
 Result<void> write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
+// Writes all of `content` to the open descriptor (retrying short writes and EINTR); the error
+// names `path` and the system's reason.
+Result<void> write_all(int fd, std::string_view content, const std::filesystem::path& path);
+
 // The temporary a writer of `target` uses, in the target's folder: .NAME.tmp-PID-RANDOM.
 std::filesystem::path temp_path_for(const std::filesystem::path& target);
 // True for a name temp_path_for makes (any target).

@@ -43,6 +43,15 @@ struct FillBand {
   Rgb color = k_palette[5];
 };
 
+// One point of an estimate drawn as a line inside its +-sigma band.
+inline void add_estimate_point(LineSeries& line, FillBand& band, double x, double value, double sigma) {
+  line.x.push_back(x);
+  line.y.push_back(value);
+  band.x.push_back(x);
+  band.lo.push_back(value - sigma);
+  band.hi.push_back(value + sigma);
+}
+
 struct PointMark {
   double x = 0, y = 0;
   std::string label;  // drawn above the mark; labels are moved up so they never overlap
