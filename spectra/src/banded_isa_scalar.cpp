@@ -6,13 +6,7 @@
 
 #include "banded_kernels.hpp"
 
-// batch_lapack must round like LAPACK's loops, so no implicit contraction of a * b + c
-// (GCC contracts by default in C++ whenever the target has FMA, e.g. under -march=native).
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#else
-#pragma GCC optimize("fp-contract=off")
-#endif
+#include "fp_contract_off.hpp"  // LAPACK's rounding: no implicit FMA below
 
 namespace ramanbench::spectra::detail {
 namespace {

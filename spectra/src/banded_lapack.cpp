@@ -8,13 +8,7 @@
 
 #include "banded_penalty.hpp"
 
-// The replica must not contract a - b * c into an FMA: LAPACK's reference loops round twice.
-// (GCC contracts by default in C++ whenever the target has FMA.)
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#else
-#pragma GCC optimize("fp-contract=off")
-#endif
+#include "fp_contract_off.hpp"  // LAPACK's rounding: no implicit FMA below
 
 namespace ramanbench::spectra::detail {
 

@@ -1,5 +1,5 @@
 # ramanbench-bench: every benchmark of the project (Google Benchmark), one *_bench.cpp per
-# area. Run: build/main/tests/bench/ramanbench-bench [--benchmark_filter=REGEX]
+# area. Run: build/main/ramanbench-bench [--benchmark_filter=REGEX]
 file(GLOB _bench_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 add_executable(ramanbench-bench ${_bench_src})
 # The series recorder and batch runner benchmarks need the app core; the USB ones a driver.
