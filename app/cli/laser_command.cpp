@@ -64,7 +64,8 @@ void print_status(const LaserStatus& s, const LaserIdentity& id, bool json) {
     j["tune_min_nm"] = id.tune_min_nm;
     j["tune_max_nm"] = id.tune_max_nm;
     j["device_watchdog"] = id.has_watchdog;
-    fmt::print("{}\n", j.dump());
+    fmt::print("{}\n",
+               j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));  // register text need not be UTF-8
     return;
   }
   fmt::print("state {}  power {}  wavelength {}  diode {}  tec {}  interlock {}  faults {}{}\n", to_string(s.state),

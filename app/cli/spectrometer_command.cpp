@@ -66,7 +66,8 @@ int print_info_json(const SpectrometerArgs& a, instruments::Spectrometer& s) {
     j["tec_min_degC"] = range->first;
     j["tec_max_degC"] = range->second;
   }
-  fmt::print("{}\n", j.dump(2));
+  fmt::print("{}\n",
+             j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));  // EEPROM text need not be UTF-8
   return 0;
 }
 

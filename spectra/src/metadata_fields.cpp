@@ -46,7 +46,9 @@ std::vector<Field> metadata_to_fields(const Spectrum& s) {
   if (m.laser_power_mw) f.emplace_back("laser_power_mw", format_double(*m.laser_power_mw));
   if (m.detector_temperature_c) f.emplace_back("detector_temperature_c", format_double(*m.detector_temperature_c));
   if (!m.timestamp_utc.empty()) f.emplace_back("timestamp_utc", m.timestamp_utc);
-  if (!m.processing.empty()) f.emplace_back("processing", nlohmann::json(m.processing).dump());
+  if (!m.processing.empty())
+    f.emplace_back("processing",
+                   nlohmann::json(m.processing).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   if (!m.software_version.empty()) f.emplace_back("software_version", m.software_version);
   if (!m.wavelength_coeffs.empty()) {
     std::string c;

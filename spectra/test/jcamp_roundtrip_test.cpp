@@ -264,5 +264,22 @@ TEST(JcampRoundTrip, RealSpectraFromShared) {
   EXPECT_GE(xydata, 5u);  // the ENLIGHTEN exports are on an exact 1 cm-1 grid
 }
 
+// Found by fuzz_jcamp: a file whose text is not UTF-8 (here a processing entry) was read, and
+// writing it again threw from the JSON encoder of the processing list and ended the process.
+// The writer replaces an invalid byte by U+FFFD, as the JSON writer does.
+TEST(JcampRoundTrip, TextThatIsNotUtf8IsWrittenWithReplacementCharacters) {
+  Spectrum s = even_spectrum(XUnit::raman_shift_cm1, 100, 200, 11);
+  s.meta.processing = {"baseline \xB7\xAB removed", "ok"};
+  s.meta.sample = "caf\xE9";  // Latin-1, as an old export writes it
+  std::string text;
+  ASSERT_NO_THROW(text = format_jcamp(s));
+  auto r = parse_jcamp(text, "rt.jdx");
+  ASSERT_TRUE(r) << r.error().what();
+  ASSERT_EQ(r->size(), 1u);
+  ASSERT_EQ(r->front().meta.processing.size(), 2u);
+  EXPECT_EQ(r->front().meta.processing[0], "baseline \xEF\xBF\xBD\xEF\xBF\xBD removed");
+  EXPECT_EQ(r->front().meta.processing[1], "ok");
+}
+
 }  // namespace
 }  // namespace ramanbench::spectra

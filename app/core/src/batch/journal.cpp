@@ -198,7 +198,10 @@ Result<void> Journal::append_line(const std::string& line, bool sync) {
   return {};
 }
 
-Result<void> Journal::record_done(const SummaryRow& row, bool sync) { return append_line(row_json(row).dump(), sync); }
+Result<void> Journal::record_done(const SummaryRow& row, bool sync) {
+  // The spectrometer column holds the device's own text, which need not be UTF-8.
+  return append_line(row_json(row).dump(-1, ' ', false, json::error_handler_t::replace), sync);
+}
 
 Result<void> Journal::record_event(const std::string& kind, const std::string& message) {
   const json e{{"type", "event"}, {"kind", kind}, {"message", message}, {"time_utc", spectra::utc_now_iso8601()}};
