@@ -16,6 +16,7 @@
 #include <mutex>
 #include <optional>
 #include <stop_token>
+#include <utility>
 #include <vector>
 
 namespace ramanbench::core {
@@ -36,7 +37,8 @@ class CommandQueue {
  public:
   explicit CommandQueue(std::size_t capacity) : capacity_(std::max<std::size_t>(capacity, 1)) {}
 
-  PushResult try_push(T command) {
+  // A refused command (dropped_full) is left as it was, so the caller can answer it.
+  PushResult try_push(T&& command) {
     PushResult result = PushResult::queued;
     {
       std::lock_guard lock(mutex_);
@@ -87,6 +89,25 @@ class CommandQueue {
   bool wait_for(std::stop_token stop, std::chrono::duration<Rep, Period> timeout) {
     std::unique_lock lock(mutex_);
     return ready_.wait_for(lock, stop, timeout, [&] { return !items_.empty(); });
+  }
+
+  // The oldest safety command if one is pending, else the oldest command: a Stop never waits
+  // behind settings queued before it.
+  std::optional<T> try_pop_safety_first() {
+    std::lock_guard lock(mutex_);
+    if (items_.empty()) return std::nullopt;
+    auto it = std::find_if(items_.begin(), items_.end(),
+                           [](const T& p) { return Traits::queue_class(p) == QueueClass::safety; });
+    if (it == items_.end()) it = items_.begin();
+    T item = std::move(*it);
+    items_.erase(it);
+    return item;
+  }
+
+  // Removes every pending command (a worker that stops answers them itself).
+  std::deque<T> take_all() {
+    std::lock_guard lock(mutex_);
+    return std::exchange(items_, {});
   }
 
   [[nodiscard]] std::vector<T> pending() const {

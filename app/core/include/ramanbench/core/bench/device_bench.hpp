@@ -1,5 +1,5 @@
 // DeviceBench: the operator GUI's BenchPort over the real instrument interfaces. A laser
-// (LaserControl -> LaserWorker -> LaserSource from open_laser) and a spectrometer
+// (LaserControl -> LaserPoller -> LaserSource from open_laser) and a spectrometer
 // (SpectrometerWorker -> Spectrometer from open_spectrometer, coupled to that laser so a
 // simulated sample shows Raman only while the laser emits), a power meter at the sample
 // (PowerMeterWorker, its simulated sensor following the same laser), the calibration engine and the

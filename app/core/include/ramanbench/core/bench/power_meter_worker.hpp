@@ -3,8 +3,12 @@
 // the poll interval), keeps its calibration word on the laser's wavelength and publishes the
 // latest reading, both into the status board and for the spectrometer worker to stamp on
 // each spectrum. The GUI thread never touches the device.
+//
+// Thread contract: submit() and power_at_sample_mw() from any thread, never waiting on the
+// device; the device and its state live on the worker thread.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -13,6 +17,7 @@
 #include <thread>
 
 #include "ramanbench/core/bench/status_board.hpp"
+#include "ramanbench/core/device_worker.hpp"
 #include "ramanbench/instruments/power_meter.hpp"
 
 namespace ramanbench::core::bench {
@@ -39,27 +44,40 @@ struct PowerMeterWorkerOptions {
   std::size_t queue_capacity = 16;
 };
 
-class PowerMeterWorker {
+class PowerMeterWorker final : DeviceHandler<UiCommand> {
  public:
   PowerMeterWorker(StatusBoard& board, PowerMeterWorkerOptions options);
-  ~PowerMeterWorker();  // joins (at most one read, bounded by the driver's reply timeout)
+  ~PowerMeterWorker() override;  // joins (at most one read, bounded by the driver's reply timeout)
   PowerMeterWorker(const PowerMeterWorker&) = delete;
   PowerMeterWorker& operator=(const PowerMeterWorker&) = delete;
 
   // Connect and Disconnect; others are ignored.
-  PushResult submit(UiCommand command);
+  PushResult submit(UiCommand command) { return worker_.submit(std::move(command)); }
   // The latest good reading if it is younger than `max_age` (any thread, never waits).
   [[nodiscard]] std::optional<double> power_at_sample_mw(std::chrono::steady_clock::duration max_age) const;
 
  private:
-  struct State;
-  void run(std::stop_token stop);
+  void handle(UiCommand& c) override;
+  std::chrono::milliseconds step(std::stop_token stop) override;
+
+  void connect(const std::string& uri);
+  void disconnect();
+  void publish();
+  void error(const std::string& text);
+  void follow_laser();
 
   StatusBoard& board_;
   PowerMeterWorkerOptions options_;
-  UiCommandQueue queue_;
   LatestValue<PowerAtSample> latest_;
-  std::jthread thread_;  // last: started after everything it uses exists
+  // Worker-thread state.
+  std::unique_ptr<instruments::PowerMeter> device_;
+  std::string uri_;
+  PowerMeterStatus status_;
+  double wavelength_nm_ = 0;  // what the calibration word was last set to
+  int failures_ = 0;
+  std::string last_error_;  // logged once while it repeats
+  std::chrono::steady_clock::time_point retry_after_{};
+  DeviceWorker<UiCommand> worker_;  // last: started after everything it uses exists
 };
 
 }  // namespace ramanbench::core::bench
