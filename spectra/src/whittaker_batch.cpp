@@ -2,6 +2,7 @@
 // single-spectrum iteration (same update rules, own iteration count and stopping); a lane
 // whose spectrum has finished is refilled with the next one at once, so the registers stay
 // full however uneven the iteration counts are.
+#include <functional>
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
@@ -26,6 +27,15 @@ struct Config {
   double p = 0;  // asls
 };
 
+// A method's parameters with the iteration's (lam, order, limits, backend) copied in.
+template <class P>
+P with_iteration(const IterationParams& it, const std::function<void(P&)>& more = {}) {
+  P p;
+  static_cast<IterationParams&>(p) = it;
+  if (more) more(p);
+  return p;
+}
+
 struct Lane {
   std::ptrdiff_t spectrum = -1;  // -1: idle
   int solves = 0;
@@ -48,9 +58,9 @@ Result<void> validate_batch(std::span<const std::span<const double>> ys, const I
 Result<BaselineResult> run_single(std::span<const double> y, const Config& cfg) {
   const auto& it = cfg.it;
   switch (cfg.kind) {
-    case Kind::asls: return asls(y, {it.lam, cfg.p, it.diff_order, it.max_iter, it.tol, it.backend, it.fidelity});
-    case Kind::arpls: return arpls(y, {it.lam, it.diff_order, it.max_iter, it.tol, it.backend, it.fidelity});
-    case Kind::airpls: return airpls(y, {it.lam, it.diff_order, it.max_iter, it.tol, it.backend, it.fidelity});
+    case Kind::asls: return asls(y, with_iteration<AslsParams>(it, [&](AslsParams& a) { a.p = cfg.p; }));
+    case Kind::arpls: return arpls(y, with_iteration<ArplsParams>(it));
+    case Kind::airpls: return airpls(y, with_iteration<AirplsParams>(it));
   }
   return fail(Errc::invalid_argument, "batch: unknown method");
 }
@@ -361,23 +371,17 @@ Result<std::vector<BaselineResult>> run_batch(std::span<const std::span<const do
 
 Result<std::vector<BaselineResult>> asls_batch(std::span<const std::span<const double>> ys, const AslsParams& params) {
   if (auto ok = detail::validate_open_unit(params.p, "p"); !ok) return tl::unexpected(ok.error());
-  return run_batch(ys, {Kind::asls,
-                        {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity},
-                        params.p});
+  return run_batch(ys, {Kind::asls, static_cast<const IterationParams&>(params), params.p});
 }
 
 Result<std::vector<BaselineResult>> arpls_batch(std::span<const std::span<const double>> ys,
                                                 const ArplsParams& params) {
-  return run_batch(
-      ys,
-      {Kind::arpls, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity}, 0});
+  return run_batch(ys, {Kind::arpls, static_cast<const IterationParams&>(params), 0});
 }
 
 Result<std::vector<BaselineResult>> airpls_batch(std::span<const std::span<const double>> ys,
                                                  const AirplsParams& params) {
-  return run_batch(
-      ys,
-      {Kind::airpls, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity}, 0});
+  return run_batch(ys, {Kind::airpls, static_cast<const IterationParams&>(params), 0});
 }
 
 }  // namespace ramanbench::spectra

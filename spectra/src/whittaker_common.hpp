@@ -16,14 +16,7 @@
 
 namespace ramanbench::spectra::detail {
 
-struct IterationParams {
-  double lam = 1;
-  int diff_order = 2;
-  int max_iter = 50;
-  double tol = 1e-3;
-  WhittakerBackend backend = WhittakerBackend::automatic;
-  Fidelity fidelity;
-};
+using IterationParams = PenalizedParams;
 
 // lam, diff_order, max_iter, tol, the length of y and its finiteness. `what` names y.
 Result<void> validate(std::span<const double> y, const IterationParams& p, std::string_view what = "y");

@@ -11,23 +11,26 @@
 namespace ramanbench::spectra {
 namespace {
 
+// The method's parameters at `lam`, the rest from the search's.
+template <class P>
+P at_lam(const LambdaSearchParams& p, double lam, Fidelity fidelity) {
+  P m;
+  static_cast<PenalizedParams&>(m) = {lam, p.diff_order, p.max_iter, p.tol, p.backend, fidelity};
+  return m;
+}
+
 Result<BaselineResult> run_method(std::span<const double> y, const LambdaSearchParams& p, double lam,
                                   Fidelity fidelity) {
   switch (p.method) {
-    case WhittakerMethod::asls: return asls(y, {lam, p.p, p.diff_order, p.max_iter, p.tol, p.backend, fidelity});
-    case WhittakerMethod::arpls: return arpls(y, {lam, p.diff_order, p.max_iter, p.tol, p.backend, fidelity});
-    case WhittakerMethod::airpls: return airpls(y, {lam, p.diff_order, p.max_iter, p.tol, p.backend, fidelity});
-    case WhittakerMethod::iarpls: return iarpls(y, {lam, p.diff_order, p.max_iter, p.tol, p.backend, fidelity});
-    case WhittakerMethod::aspls: {
-      AsplsParams ap;
-      ap.lam = lam;
-      ap.diff_order = p.diff_order;
-      ap.max_iter = p.max_iter;
-      ap.tol = p.tol;
-      ap.backend = p.backend;
-      ap.fidelity = fidelity;
-      return aspls(y, ap);
+    case WhittakerMethod::asls: {
+      auto m = at_lam<AslsParams>(p, lam, fidelity);
+      m.p = p.p;
+      return asls(y, m);
     }
+    case WhittakerMethod::arpls: return arpls(y, at_lam<ArplsParams>(p, lam, fidelity));
+    case WhittakerMethod::airpls: return airpls(y, at_lam<AirplsParams>(p, lam, fidelity));
+    case WhittakerMethod::iarpls: return iarpls(y, at_lam<IarplsParams>(p, lam, fidelity));
+    case WhittakerMethod::aspls: return aspls(y, at_lam<AsplsParams>(p, lam, fidelity));
   }
   return fail(Errc::invalid_argument, "method: unknown");
 }

@@ -68,7 +68,7 @@ struct Loop {
 
 Result<BaselineResult> run_asls(std::span<const double> y, const AslsParams& params) {
   if (auto ok = detail::validate_open_unit(params.p, "p"); !ok) return tl::unexpected(ok.error());
-  auto run = start(y, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity});
+  auto run = start(y, static_cast<const IterationParams&>(params));
   if (!run) return tl::unexpected(run.error());
   Loop loop(params.max_iter);
   for (int i = 0; i <= params.max_iter; ++i) {
@@ -82,7 +82,7 @@ Result<BaselineResult> run_asls(std::span<const double> y, const AslsParams& par
 }
 
 Result<BaselineResult> run_arpls(std::span<const double> y, const ArplsParams& params) {
-  auto run = start(y, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity});
+  auto run = start(y, static_cast<const IterationParams&>(params));
   if (!run) return tl::unexpected(run.error());
   Loop loop(params.max_iter);
   for (int i = 0; i <= params.max_iter; ++i) {
@@ -98,7 +98,7 @@ Result<BaselineResult> run_arpls(std::span<const double> y, const ArplsParams& p
 }
 
 Result<BaselineResult> run_airpls(std::span<const double> y, const AirplsParams& params) {
-  auto run = start(y, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity});
+  auto run = start(y, static_cast<const IterationParams&>(params));
   if (!run) return tl::unexpected(run.error());
   std::vector<double> abs_y(y.size());
   for (std::size_t i = 0; i < y.size(); ++i) abs_y[i] = std::abs(y[i]);
@@ -125,7 +125,7 @@ Result<BaselineResult> run_airpls(std::span<const double> y, const AirplsParams&
 }
 
 Result<BaselineResult> run_iarpls(std::span<const double> y, const IarplsParams& params) {
-  auto run = start(y, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity});
+  auto run = start(y, static_cast<const IterationParams&>(params));
   if (!run) return tl::unexpected(run.error());
   Loop loop(params.max_iter);
   for (int i = 1; i <= params.max_iter + 1; ++i) {
@@ -165,7 +165,7 @@ Result<AsplsFit> run_aspls(std::span<const double> y, const AsplsParams& params)
       return fail(Errc::invalid_argument, fmt::format("alpha[{}]: must be finite and > 0", i));
     }
   }
-  auto run = start(y, {params.lam, params.diff_order, params.max_iter, params.tol, params.backend, params.fidelity});
+  auto run = start(y, static_cast<const IterationParams&>(params));
   if (!run) return tl::unexpected(run.error());
   const std::size_t n = y.size();
   // (W + diag(alpha) P) z = W y is, row by row divided by alpha, the symmetric system

@@ -39,67 +39,56 @@ struct Fidelity {
 
 // Asymmetric least squares: w = p where y > z, else 1 - p.
 // Measure: ||w_new - w|| / ||w|| (Euclidean norms).
-struct AslsParams {
+// What every penalized least squares baseline takes: the smoothness lam, the difference order,
+// the iteration limit and tolerance, the solver and its fidelity to pybaselines. Each method's
+// parameters add to it and set their own default lam.
+struct PenalizedParams {
   double lam = 1e6;
-  double p = 1e-2;  // in (0, 1)
   int diff_order = 2;
   int max_iter = 50;
   double tol = 1e-3;
   WhittakerBackend backend = WhittakerBackend::automatic;
   Fidelity fidelity;
+};
+
+struct AslsParams : PenalizedParams {
+  double p = 1e-2;  // in (0, 1)
 };
 
 // Asymmetrically reweighted PLS: with m, s the mean and sample std (ddof 1) of the negative
 // residuals, w = 1 / (1 + exp(2 (r - (2 s - m)) / s)). Fewer than two negative residuals
 // stop the iteration (not converged). Measure as asls.
-struct ArplsParams {
-  double lam = 1e5;
-  int diff_order = 2;
-  int max_iter = 50;
-  double tol = 1e-3;
-  WhittakerBackend backend = WhittakerBackend::automatic;
-  Fidelity fidelity;
+struct ArplsParams : PenalizedParams {
+  ArplsParams() { lam = 1e5; }
 };
 
 // Adaptive iteratively reweighted PLS: on solve i (from 1), w = exp(min(i, 50) |r| / N) where
 // r < 0 and 0 elsewhere, N = |sum of negative r|. Measure: N / sum |y|, taken before the
 // update. Fewer than two negative residuals stop the iteration.
-struct AirplsParams {
-  double lam = 1e6;
-  int diff_order = 2;
-  int max_iter = 50;
-  double tol = 1e-3;
-  WhittakerBackend backend = WhittakerBackend::automatic;
+struct AirplsParams : PenalizedParams {
   // airpls' final systems (weights >= 1 below the baseline, 0 above) are the best
   // conditioned: its SIMD result is within 3e-9 of the range of pybaselines' on all 31
   // references, so the sequential final solve is off by default here.
-  Fidelity fidelity{false, true};
+  AirplsParams() { fidelity = {false, true}; }
 };
 
 // Improved arPLS: on solve i (from 1), t = exp(min(i, 100)) (r - 2 s) / s with s the sample
 // std of the negative residuals, w = (1 - t / sqrt(1 + t^2)) / 2. Measure as asls.
-struct IarplsParams {
-  double lam = 1e5;
-  int diff_order = 2;
-  int max_iter = 50;
-  double tol = 1e-3;
-  WhittakerBackend backend = WhittakerBackend::automatic;
-  Fidelity fidelity;
+struct IarplsParams : PenalizedParams {
+  IarplsParams() { lam = 1e5; }
 };
 
 // Adaptive smoothness PLS: solves (W + diag(alpha) lam D'D) z = W y, then
 // w = 1 / (1 + exp(k (r - s) / s)) with k = asymmetric_coef and s the sample std of the
 // negative residuals, and alpha = |r| / max |r| (|r| offset by DBL_EPSILON so no row loses
 // its penalty entirely). k = 0.5 as in pybaselines 1.2.1 (the asPLS paper writes 2).
-struct AsplsParams {
-  double lam = 1e5;
-  int diff_order = 2;
-  int max_iter = 100;
-  double tol = 1e-3;
+struct AsplsParams : PenalizedParams {
+  AsplsParams() {
+    lam = 1e5;
+    max_iter = 100;
+  }
   double asymmetric_coef = 0.5;  // > 0
   std::vector<double> alpha;     // initial alpha, empty = all ones; else y.size() values > 0
-  WhittakerBackend backend = WhittakerBackend::automatic;
-  Fidelity fidelity;
 };
 
 // Bad parameters give Errc::invalid_argument naming the parameter: lam <= 0, p outside
