@@ -12,18 +12,54 @@
 namespace ramanbench::spectra::detail {
 namespace {
 
+// One lane register's LDL' recurrence (rows r-1 and r-2 carried): each row gives l1 =
+// L[r][r-1], l2 = L[r][r-2], 1/d and the forward value f. The chain per row is d -> 1/d ->
+// l1 -> d, everything else hangs off it.
+template <class V>
+struct PentaRecurrence {
+  using R = typename V::reg;
+  R invd1, invd2, l1p, f1, f2;  // rows r-1 and r-2
+  R l1, l2, id, fv;             // the row just eliminated
+
+  // Before row 0: invd[-1] = invd[-2] = 0, l1[-1] = 0, f[-1] = f[-2] = 0.
+  __attribute__((always_inline)) void reset() { invd1 = invd2 = l1p = f1 = f2 = l1 = l2 = id = fv = V::zero(); }
+
+  // Row with weight wv, data yv and penalty row (c = sub2, b = sub1, dd = diag).
+  __attribute__((always_inline)) void eliminate(R wv, R yv, R c, R b, R dd) {
+    const R rhs = V::mul(wv, yv);
+    const R a = V::add(wv, dd);
+    l2 = V::mul(c, invd2);
+    const R u = V::fnmadd(c, l1p, b);  // b - c * l1[r-1] = l1[r] * d[r-1]
+    // d = a - l2 c - u^2 / d[r-1]: only one FMA between 1/d[r-1] and 1/d.
+    const R d = V::fnmadd(V::mul(u, u), invd1, V::fnmadd(l2, c, a));
+    l1 = V::mul(u, invd1);
+    id = V::recip(d);
+    fv = V::fnmadd(l1, f1, V::fnmadd(l2, f2, rhs));
+    invd2 = invd1;
+    invd1 = id;
+    l1p = l1;
+    f2 = f1;
+    f1 = fv;
+  }
+  __attribute__((always_inline)) void store(std::size_t at, double* l1o, double* invdo, double* fo) const {
+    V::store(l1o + at, l1);
+    V::store(invdo + at, id);
+    V::store(fo + at, fv);
+  }
+};
+
 // Batch forward pass: A = L D L', L unit lower with l1 = L[r][r-1], l2 = L[r][r-2] =
 // sub2[r] * invd[r-2]. Starting from invd[-1] = invd[-2] = 0 and l1[-1] = 0 needs no special
-// first rows. The chain per row is d -> 1/d -> l1 -> d, everything else hangs off it.
+// first rows.
 template <class V, int G>
 void batch_forward(const double* w, const double* y, PenaltyRows pen, std::size_t rows, double* l1o, double* invdo,
                    double* fo) {
   using R = typename V::reg;
   constexpr std::size_t W = V::width;
   constexpr std::size_t L = W * G;
-  R invd1[G], invd2[G], l1p[G], f1[G], f2[G];
+  PentaRecurrence<V> lane[G];
   RAMANBENCH_UNROLL_LANES
-  for (int g = 0; g < G; ++g) invd1[g] = invd2[g] = l1p[g] = f1[g] = f2[g] = V::zero();
+  for (int g = 0; g < G; ++g) lane[g].reset();
   for (std::size_t r = 0; r < rows; ++r) {
     const R c = V::set1(pen.sub2[r]);
     const R b = V::set1(pen.sub1[r]);
@@ -31,24 +67,8 @@ void batch_forward(const double* w, const double* y, PenaltyRows pen, std::size_
     RAMANBENCH_UNROLL_LANES
     for (int g = 0; g < G; ++g) {
       const std::size_t at = r * L + static_cast<std::size_t>(g) * W;
-      const R wv = V::load(w + at);
-      const R rhs = V::mul(wv, V::load(y + at));
-      const R a = V::add(wv, dd);
-      const R l2 = V::mul(c, invd2[g]);
-      const R u = V::fnmadd(c, l1p[g], b);  // b - c * l1[r-1] = l1[r] * d[r-1]
-      // d = a - l2 c - u^2 / d[r-1]: only one FMA between 1/d[r-1] and 1/d.
-      const R d = V::fnmadd(V::mul(u, u), invd1[g], V::fnmadd(l2, c, a));
-      const R l1 = V::mul(u, invd1[g]);
-      const R id = V::recip(d);
-      const R fv = V::fnmadd(l1, f1[g], V::fnmadd(l2, f2[g], rhs));
-      V::store(l1o + at, l1);
-      V::store(invdo + at, id);
-      V::store(fo + at, fv);
-      invd2[g] = invd1[g];
-      invd1[g] = id;
-      l1p[g] = l1;
-      f2[g] = f1[g];
-      f1[g] = fv;
+      lane[g].eliminate(V::load(w + at), V::load(y + at), c, b, dd);
+      lane[g].store(at, l1o, invdo, fo);
     }
   }
 }
@@ -90,10 +110,11 @@ void interior_forward(const double* w, const double* y, InteriorPenalty pen, std
   const R b = V::set1(pen.sub1);
   const R dd = V::set1(pen.diag);
   const R zero = V::zero();
-  R invd1[G], invd2[G], l1p[G], f1[G], f2[G], p1[G], p2[G], q1[G], q2[G];
+  PentaRecurrence<V> lane[G];
+  R p1[G], p2[G], q1[G], q2[G];
   RAMANBENCH_UNROLL_LANES
   for (int g = 0; g < G; ++g) {
-    invd1[g] = invd2[g] = l1p[g] = f1[g] = f2[g] = V::zero();
+    lane[g].reset();
     p1[g] = p2[g] = q1[g] = q2[g] = V::zero();
   }
   for (std::size_t r = 0; r < rows; ++r) {
@@ -103,28 +124,13 @@ void interior_forward(const double* w, const double* y, InteriorPenalty pen, std
     RAMANBENCH_UNROLL_LANES
     for (int g = 0; g < G; ++g) {
       const std::size_t at = r * L + static_cast<std::size_t>(g) * W;
-      const R wv = V::load(w + at);
-      const R rhs = V::mul(wv, V::load(y + at));
-      const R a = V::add(wv, dd);
-      const R l2 = V::mul(c, invd2[g]);
-      const R u = V::fnmadd(c, l1p[g], b);  // b - c * l1[r-1] = l1[r] * d[r-1]
-      // d = a - l2 c - u^2 / d[r-1]: only one FMA between 1/d[r-1] and 1/d.
-      const R d = V::fnmadd(V::mul(u, u), invd1[g], V::fnmadd(l2, c, a));
-      const R l1 = V::mul(u, invd1[g]);
-      const R id = V::recip(d);
-      const R fv = V::fnmadd(l1, f1[g], V::fnmadd(l2, f2[g], rhs));
-      const R pv = V::fnmadd(l1, p1[g], V::fnmadd(l2, p2[g], e0));
-      const R qv = V::fnmadd(l1, q1[g], V::fnmadd(l2, q2[g], e1));
-      V::store(l1o + at, l1);
-      V::store(invdo + at, id);
-      V::store(fo + at, fv);
+      auto& e = lane[g];
+      e.eliminate(V::load(w + at), V::load(y + at), c, b, dd);
+      const R pv = V::fnmadd(e.l1, p1[g], V::fnmadd(e.l2, p2[g], e0));
+      const R qv = V::fnmadd(e.l1, q1[g], V::fnmadd(e.l2, q2[g], e1));
+      e.store(at, l1o, invdo, fo);
       V::store(fl0o + at, pv);
       V::store(fl1o + at, qv);
-      invd2[g] = invd1[g];
-      invd1[g] = id;
-      l1p[g] = l1;
-      f2[g] = f1[g];
-      f1[g] = fv;
       p2[g] = p1[g];
       p1[g] = pv;
       q2[g] = q1[g];

@@ -31,21 +31,17 @@ void compact(std::optional<std::vector<T>>& v, const std::vector<std::uint8_t>& 
 // The candidate list also carries, per survivor, its position among all local maxima
 // (`ordinal`), which the O(n) prominence path needs to pick its results.
 void compact_all(PeakTable& t, std::vector<std::size_t>& ordinal, const std::vector<std::uint8_t>& keep) {
+  using Index = std::optional<std::vector<std::size_t>> PeakTable::*;
+  using Value = std::optional<std::vector<double>> PeakTable::*;
+  static constexpr Index k_index_columns[] = {&PeakTable::plateau_sizes, &PeakTable::left_edges,
+                                              &PeakTable::right_edges, &PeakTable::left_bases, &PeakTable::right_bases};
+  static constexpr Value k_value_columns[] = {
+      &PeakTable::peak_heights, &PeakTable::left_thresholds, &PeakTable::right_thresholds, &PeakTable::prominences,
+      &PeakTable::widths,       &PeakTable::width_heights,   &PeakTable::left_ips,         &PeakTable::right_ips};
   compact(t.peaks, keep);
   compact(ordinal, keep);
-  compact(t.plateau_sizes, keep);
-  compact(t.left_edges, keep);
-  compact(t.right_edges, keep);
-  compact(t.peak_heights, keep);
-  compact(t.left_thresholds, keep);
-  compact(t.right_thresholds, keep);
-  compact(t.prominences, keep);
-  compact(t.left_bases, keep);
-  compact(t.right_bases, keep);
-  compact(t.widths, keep);
-  compact(t.width_heights, keep);
-  compact(t.left_ips, keep);
-  compact(t.right_ips, keep);
+  for (const auto column : k_index_columns) compact(t.*column, keep);
+  for (const auto column : k_value_columns) compact(t.*column, keep);
 }
 
 template <class T>

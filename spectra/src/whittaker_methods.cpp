@@ -201,31 +201,33 @@ Result<AsplsFit> run_aspls(std::span<const double> y, const AsplsParams& params)
   return fit;
 }
 
+const BaselineResult& baseline_of(const BaselineResult& r) { return r; }
+const BaselineResult& baseline_of(const AsplsFit& f) { return f.result; }
+
+// Runs the method, and once more in reference arithmetic when its run asks for a replay.
+template <class Fit, class Params>
+Result<Fit> with_replay(Result<Fit> (*run)(std::span<const double>, const Params&), std::span<const double> y,
+                        const Params& params) {
+  auto r = run(y, params);
+  return r && needs_replay(baseline_of(*r), params) ? run(y, in_reference(params)) : r;
+}
+
 }  // namespace
 
 Result<BaselineResult> asls(std::span<const double> y, const AslsParams& params) {
-  auto r = run_asls(y, params);
-  return r && needs_replay(*r, params) ? run_asls(y, in_reference(params)) : r;
+  return with_replay(run_asls, y, params);
 }
-
 Result<BaselineResult> arpls(std::span<const double> y, const ArplsParams& params) {
-  auto r = run_arpls(y, params);
-  return r && needs_replay(*r, params) ? run_arpls(y, in_reference(params)) : r;
+  return with_replay(run_arpls, y, params);
 }
-
 Result<BaselineResult> airpls(std::span<const double> y, const AirplsParams& params) {
-  auto r = run_airpls(y, params);
-  return r && needs_replay(*r, params) ? run_airpls(y, in_reference(params)) : r;
+  return with_replay(run_airpls, y, params);
 }
-
 Result<BaselineResult> iarpls(std::span<const double> y, const IarplsParams& params) {
-  auto r = run_iarpls(y, params);
-  return r && needs_replay(*r, params) ? run_iarpls(y, in_reference(params)) : r;
+  return with_replay(run_iarpls, y, params);
 }
-
 Result<AsplsFit> aspls_fit(std::span<const double> y, const AsplsParams& params) {
-  auto r = run_aspls(y, params);
-  return r && needs_replay(r->result, params) ? run_aspls(y, in_reference(params)) : r;
+  return with_replay(run_aspls, y, params);
 }
 
 Result<BaselineResult> aspls(std::span<const double> y, const AsplsParams& params) {

@@ -25,20 +25,7 @@ std::array<double, 12> file_values(const Vec1& x1, const Vec2& x2) { return to_f
 std::array<double, 12> file_sigmas(const Mat1& P1, const Mat2& P2) {
   const Vec1 s1 = P1.diagonal().cwiseMax(0.0).cwiseSqrt();
   const Vec2 s2 = P2.diagonal().cwiseMax(0.0).cwiseSqrt();
-  ModelParams<double> s{};
-  s.k_eff_per_m = s2[0] * k_ekf2_units[0] * k_nominal_k_eff_per_m;
-  s.two_photon_detuning_rad_s = s2[1] * k_ekf2_units[1];
-  s.one_photon_detuning_rad_s = s2[2] * k_ekf2_units[2];
-  s.rabi_frequency_rad_s = s2[3] * k_ekf2_units[3];
-  s.laser_phase_rad = s2[4];
-  s.contrast = s2[5];
-  s.offset = s2[6];
-  s.pulse_length_error = s2[7];
-  s.residual_acceleration_mps2 = s2[8] * k_ekf2_units[8];
-  s.position_m = s1[0] * k_ekf1_units[0];
-  s.velocity_mps = s1[1] * k_ekf1_units[1];
-  s.bias_rad_s = s1[2] * k_ekf1_units[2];
-  return to_file_units(s);
+  return to_file_units(scale_states<double>(s1, s2, 0.0));
 }
 
 // Physically impossible estimates mean the linearisation has run away.

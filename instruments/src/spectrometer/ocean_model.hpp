@@ -1,6 +1,6 @@
 // The Ocean Optics legacy-protocol (OOI) model table: IDs, endpoints, frame layout,
-// integration units and limits, electric-dark pixels (docs/protocols.md, "Ocean legacy USB protocol"). Shared by the
-// driver and the simulator so both agree on the byte layout.
+// integration units and limits, electric-dark pixels (docs/protocols.md, "Ocean legacy USB protocol"), for the
+// driver and discovery. The simulator keeps its own table (sim_ocean_unit.hpp) and includes nothing of this.
 #pragma once
 
 #include <cstddef>

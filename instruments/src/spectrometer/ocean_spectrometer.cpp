@@ -169,25 +169,15 @@ Result<void> OceanSpectrometer::set_integration(Microseconds t) {
   return apply_settings();
 }
 
-Result<void> OceanSpectrometer::set_averaging(int scans) {
-  if (auto ok = detail::check_averaging(scans); !ok) return ok;
-  averaging_ = scans;
-  return {};
-}
+Result<void> OceanSpectrometer::set_averaging(int scans) { return detail::set_averaging(scans, averaging_); }
 
 Result<std::vector<std::uint16_t>> OceanSpectrometer::read_frame() {
   if (auto r = send({ocean_op::request_spectrum}); !r) return tl::unexpected(r.error());
   const auto timeout = std::chrono::duration_cast<UsbTimeout>(integration_) + options_.timeout_margin;
   std::vector<std::uint8_t> frame;
   frame.reserve(model_.frame_bytes());
-  auto read_part = [&](std::uint8_t ep, std::size_t bytes) -> Result<void> {
-    // Buffer rounded up to a multiple of wMaxPacketSize, then the received length is checked.
-    const std::size_t mps = std::max<std::size_t>(1, usb_->max_packet_size(ep));
-    std::vector<std::uint8_t> buf((bytes + mps - 1) / mps * mps);
-    auto r = usb_->bulk_in(ep, buf, timeout);
-    if (!r) return tl::unexpected(to_error(r.error(), identity_.model + " spectrum"));
-    frame.insert(frame.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(*r));
-    return {};
+  auto read_part = [&](std::uint8_t ep, std::size_t bytes) {
+    return detail::append_bulk_in(*usb_, ep, bytes, timeout, frame, identity_.model + " spectrum");
   };
   if (model_.split_first_ep && spectrum_ep_ == model_.spectrum_ep_high_speed) {
     if (auto r = read_part(*model_.split_first_ep, model_.split_first_bytes); !r) return tl::unexpected(r.error());

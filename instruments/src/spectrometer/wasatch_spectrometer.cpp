@@ -142,11 +142,7 @@ Result<void> WasatchSpectrometer::set_integration(Microseconds t) {
   return apply_integration();
 }
 
-Result<void> WasatchSpectrometer::set_averaging(int scans) {
-  if (auto ok = detail::check_averaging(scans); !ok) return ok;
-  averaging_ = scans;
-  return {};
-}
+Result<void> WasatchSpectrometer::set_averaging(int scans) { return detail::set_averaging(scans, averaging_); }
 
 Result<std::vector<std::uint16_t>> WasatchSpectrometer::read_frame() {
   if (auto r = out(wasatch_op::acquire); !r) return tl::unexpected(r.error());
@@ -156,13 +152,8 @@ Result<std::vector<std::uint16_t>> WasatchSpectrometer::read_frame() {
   const auto timeout = wasatch_frame_timeout(
       std::chrono::duration_cast<UsbTimeout>(std::max(integration_, previous_integration_)), series_xs_);
   std::vector<std::uint8_t> frame;
-  auto read_part = [&](std::uint8_t ep, std::size_t bytes) -> Result<void> {
-    const std::size_t mps = std::max<std::size_t>(1, usb_->max_packet_size(ep));
-    std::vector<std::uint8_t> buf((bytes + mps - 1) / mps * mps);
-    auto r = usb_->bulk_in(ep, buf, timeout);
-    if (!r) return tl::unexpected(to_error(r.error(), identity_.model + " spectrum"));
-    frame.insert(frame.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(*r));
-    return {};
+  auto read_part = [&](std::uint8_t ep, std::size_t bytes) {
+    return detail::append_bulk_in(*usb_, ep, bytes, timeout, frame, identity_.model + " spectrum");
   };
   if (px == 2048 && !model_.arm) {
     if (auto r = read_part(0x82, 2048); !r) return tl::unexpected(r.error());

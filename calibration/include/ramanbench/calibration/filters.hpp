@@ -36,11 +36,12 @@ inline constexpr double k_velocity_tau_s = 60;
 inline constexpr std::array<int, k_ekf1_states> k_ekf1_param{10, 9, 11};
 inline constexpr std::array<int, k_ekf2_states> k_ekf2_param{0, 1, 2, 3, 4, 5, 6, 7, 8};
 
-// Physical parameters from the two normalised state vectors (any scalar type).
-template <class T>
-ModelParams<T> assemble_params(const std::array<T, 3>& x1, const std::array<T, 9>& x2) {
+// Physical parameters from the two normalised state vectors (any scalar type, any indexable
+// vectors). `k_eff_one` is 1 for states; 0 scales a deviation (standard deviations).
+template <class T, class V1, class V2>
+ModelParams<T> scale_states(const V1& x1, const V2& x2, T k_eff_one) {
   ModelParams<T> p;
-  p.k_eff_per_m = k_nominal_k_eff_per_m * (1.0 + x2[0] * k_ekf2_units[0]);
+  p.k_eff_per_m = k_nominal_k_eff_per_m * (k_eff_one + x2[0] * k_ekf2_units[0]);
   p.two_photon_detuning_rad_s = x2[1] * k_ekf2_units[1];
   p.one_photon_detuning_rad_s = x2[2] * k_ekf2_units[2];
   p.rabi_frequency_rad_s = x2[3] * k_ekf2_units[3];
@@ -53,6 +54,11 @@ ModelParams<T> assemble_params(const std::array<T, 3>& x1, const std::array<T, 9
   p.velocity_mps = x1[1] * k_ekf1_units[1];
   p.bias_rad_s = x1[2] * k_ekf1_units[2];
   return p;
+}
+
+template <class T>
+ModelParams<T> assemble_params(const std::array<T, 3>& x1, const std::array<T, 9>& x2) {
+  return scale_states<T>(x1, x2, T(1.0));
 }
 ModelParams<double> assemble_params(const Vec1& x1, const Vec2& x2);
 // The normalised states of a parameter set (the inverse of assemble_params).

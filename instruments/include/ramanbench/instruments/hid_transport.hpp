@@ -13,23 +13,17 @@
 #include <vector>
 
 #include "ramanbench/base/error.hpp"
+#include "ramanbench/instruments/transport_error.hpp"
 
 namespace ramanbench::instruments {
 
 enum class HidErrc { timeout, no_device, io, access, not_found, invalid };
 std::string_view to_string(HidErrc code);
 
-struct HidError {
-  HidErrc code = HidErrc::io;
-  std::string message;
-};
-
+using HidError = TransportError<HidErrc>;
 template <class T>
-using HidResult = tl::expected<T, HidError>;
-
-inline tl::unexpected<HidError> hid_fail(HidErrc code, std::string message) {
-  return tl::unexpected<HidError>(HidError{code, std::move(message)});
-}
+using HidResult = TransportResult<HidErrc, T>;
+inline constexpr auto hid_fail = &transport_fail<HidErrc>;
 
 // An unplugged device is not_found, a timeout is timeout, the rest device (io for EACCES etc.).
 Error to_error(const HidError& e, std::string_view context);

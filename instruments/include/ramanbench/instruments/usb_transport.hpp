@@ -13,23 +13,17 @@
 #include <vector>
 
 #include "ramanbench/base/error.hpp"
+#include "ramanbench/instruments/transport_error.hpp"
 
 namespace ramanbench::instruments {
 
 enum class UsbErrc { timeout, stall, no_device, io, overflow, access, not_found, invalid };
 std::string_view to_string(UsbErrc code);
 
-struct UsbError {
-  UsbErrc code = UsbErrc::io;
-  std::string message;
-};
-
+using UsbError = TransportError<UsbErrc>;
 template <class T>
-using UsbResult = tl::expected<T, UsbError>;
-
-inline tl::unexpected<UsbError> usb_fail(UsbErrc code, std::string message) {
-  return tl::unexpected<UsbError>(UsbError{code, std::move(message)});
-}
+using UsbResult = TransportResult<UsbErrc, T>;
+inline constexpr auto usb_fail = &transport_fail<UsbErrc>;
 
 // Maps a transport error onto the project's error codes: an unplugged device is not_found,
 // a timeout is timeout, everything else is device (or io for the operating system's refusal).
