@@ -190,49 +190,47 @@ SumPair add_lanes(const double* d, const double* o, std::size_t W, double dt, do
 }
 }  // namespace
 
-SumPair SingleRun::weights_asls(double p) {
+// A weight kernel over the vector rows, then over the scalar tail, and the lane sums added
+// up. `call(kernels, first, rows, lanes, diff_sq, old_sq)` runs one kernel from element
+// `first`; the per-lane parameters sit in the first 2 x width of lane_buf_.
+template <class Call>
+SumPair SingleRun::sweep_weights(const Call& call) {
   const LaneKernels& k = solver_.kernels();
   const std::size_t W = k.width;
   const Split s = split();
-  double* d = lane_buf_.data();
+  double* d = lane_buf_.data() + 2 * W;
   double* o = d + W;
-  k.weights_asls(y_, z_, w_, w_next_, s.vec_rows, W, p, d, o);
+  call(k, std::size_t{0}, s.vec_rows, W, d, o);
   double dt = 0, ot = 0;
-  const std::size_t t = s.tail_at;
-  scalar_kernels().weights_asls(y_ + t, z_ + t, w_ + t, w_next_ + t, n_ - t, 1, p, &dt, &ot);
+  call(scalar_kernels(), s.tail_at, n_ - s.tail_at, std::size_t{1}, &dt, &ot);
   return add_lanes(d, o, W, dt, ot);
+}
+
+SumPair SingleRun::weights_asls(double p) {
+  return sweep_weights([&](const LaneKernels& k, std::size_t t, std::size_t rows, std::size_t lanes, double* d,
+                           double* o) { k.weights_asls(y_ + t, z_ + t, w_ + t, w_next_ + t, rows, lanes, p, d, o); });
 }
 
 SumPair SingleRun::weights_logistic(double offset, double scale) {
-  const LaneKernels& k = solver_.kernels();
-  const std::size_t W = k.width;
-  const Split s = split();
+  const std::size_t W = solver_.kernels().width;
   double* off = lane_buf_.data();
   double* sc = off + W;
-  double* d = sc + W;
-  double* o = d + W;
   std::fill(off, off + W, offset);
   std::fill(sc, sc + W, scale);
-  k.weights_logistic(y_, z_, w_, w_next_, s.vec_rows, W, off, sc, d, o);
-  double dt = 0, ot = 0;
-  const std::size_t t = s.tail_at;
-  scalar_kernels().weights_logistic(y_ + t, z_ + t, w_ + t, w_next_ + t, n_ - t, 1, &offset, &scale, &dt, &ot);
-  return add_lanes(d, o, W, dt, ot);
+  return sweep_weights(
+      [&](const LaneKernels& k, std::size_t t, std::size_t rows, std::size_t lanes, double* d, double* o) {
+        k.weights_logistic(y_ + t, z_ + t, w_ + t, w_next_ + t, rows, lanes, off, sc, d, o);
+      });
 }
 
 SumPair SingleRun::weights_airpls(double scale) {
-  const LaneKernels& k = solver_.kernels();
-  const std::size_t W = k.width;
-  const Split s = split();
+  const std::size_t W = solver_.kernels().width;
   double* sc = lane_buf_.data();
-  double* d = sc + W;
-  double* o = d + W;
   std::fill(sc, sc + W, scale);
-  k.weights_airpls(y_, z_, w_, w_next_, s.vec_rows, W, sc, d, o);
-  double dt = 0, ot = 0;
-  const std::size_t t = s.tail_at;
-  scalar_kernels().weights_airpls(y_ + t, z_ + t, w_ + t, w_next_ + t, n_ - t, 1, &scale, &dt, &ot);
-  return add_lanes(d, o, W, dt, ot);
+  return sweep_weights(
+      [&](const LaneKernels& k, std::size_t t, std::size_t rows, std::size_t lanes, double* d, double* o) {
+        k.weights_airpls(y_ + t, z_ + t, w_ + t, w_next_ + t, rows, lanes, sc, d, o);
+      });
 }
 
 Result<std::vector<double>> SingleRun::lapack_baseline(std::span<const double> w_layout) {

@@ -91,6 +91,8 @@ class SingleRun {
     std::size_t tail_at;   // first element of the scalar tail
   };
   [[nodiscard]] Split split() const;
+  template <class Call>
+  SumPair sweep_weights(const Call& call);
 
   PenalizedSolver solver_;
   IterationParams params_;

@@ -116,42 +116,50 @@ RAMANBENCH_INLINE void weight_columns(std::size_t rows, std::size_t lanes, std::
   V::store(old_sq + c, V::add(a.old_sq, b.old_sq));
 }
 
+// What every weight step reads and writes: data, baseline, the weights and the new weights.
+// keep() adds one register's change to the sums and stores the new weights.
 template <class V>
-struct AslsStep {
+struct WeightRows {
   const double *y, *z, *w;
   double* w_new;
-  typename V::reg above, below;
-  RAMANBENCH_INLINE void operator()(std::size_t at, DiffSums<V>& s) const {
-    const typename V::reg old = V::load(w + at);
-    // y > z, not y - z > 0: the same for finite values, and literally pybaselines' test.
-    const typename V::reg nw = V::select(V::lt(V::load(z + at), V::load(y + at)), below, above);
+  RAMANBENCH_INLINE void keep(std::size_t at, typename V::reg old, typename V::reg nw, DiffSums<V>& s) const {
     diff_step<V>(old, nw, s);
     V::store(w_new + at, nw);
   }
 };
 
 template <class V>
+struct AslsStep {
+  WeightRows<V> io;
+  typename V::reg above, below;
+  RAMANBENCH_INLINE void operator()(std::size_t at, DiffSums<V>& s) const {
+    const typename V::reg old = V::load(io.w + at);
+    // y > z, not y - z > 0: the same for finite values, and literally pybaselines' test.
+    const typename V::reg nw = V::select(V::lt(V::load(io.z + at), V::load(io.y + at)), below, above);
+    io.keep(at, old, nw, s);
+  }
+};
+
+template <class V>
 void weights_asls(const double* y, const double* z, const double* w, double* w_new, std::size_t rows, std::size_t lanes,
                   double p, double* diff_sq, double* old_sq) {
-  const AslsStep<V> step{y, z, w, w_new, V::set1(p), V::set1(1.0 - p)};
+  const AslsStep<V> step{{y, z, w, w_new}, V::set1(p), V::set1(1.0 - p)};
   for (std::size_t c = 0; c < lanes; c += V::width) weight_columns<V>(rows, lanes, c, diff_sq, old_sq, step);
 }
 
 template <class V>
 struct LogisticStep {
-  const double *y, *z, *w;
-  double* w_new;
+  WeightRows<V> io;
   typename V::reg off, scale;
   RAMANBENCH_INLINE void operator()(std::size_t at, DiffSums<V>& s) const {
     using R = typename V::reg;
-    const R old = V::load(w + at);
-    const R res = V::sub(V::load(y + at), V::load(z + at));
+    const R old = V::load(io.w + at);
+    const R res = V::sub(V::load(io.y + at), V::load(io.z + at));
     // exp(700) keeps 1 + e finite, so a reciprocal estimate stays valid; the weight is then
     // 1e-304 instead of 0, which no solve can tell apart.
     const R t = V::min(V::mul(scale, V::sub(res, off)), V::set1(700.0));
     const R nw = V::recip(V::add(V::set1(1.0), V::exp(t)));
-    diff_step<V>(old, nw, s);
-    V::store(w_new + at, nw);
+    io.keep(at, old, nw, s);
   }
 };
 
@@ -159,26 +167,24 @@ template <class V>
 void weights_logistic(const double* y, const double* z, const double* w, double* w_new, std::size_t rows,
                       std::size_t lanes, const double* offset, const double* scale, double* diff_sq, double* old_sq) {
   for (std::size_t c = 0; c < lanes; c += V::width) {
-    const LogisticStep<V> step{y, z, w, w_new, V::load(offset + c), V::load(scale + c)};
+    const LogisticStep<V> step{{y, z, w, w_new}, V::load(offset + c), V::load(scale + c)};
     weight_columns<V>(rows, lanes, c, diff_sq, old_sq, step);
   }
 }
 
 template <class V>
 struct AirplsStep {
-  const double *y, *z, *w;
-  double* w_new;
+  WeightRows<V> io;
   typename V::reg scale;
   RAMANBENCH_INLINE void operator()(std::size_t at, DiffSums<V>& s) const {
     using R = typename V::reg;
     const R zero = V::zero();
-    const R old = V::load(w + at);
-    const R res = V::sub(V::load(y + at), V::load(z + at));
+    const R old = V::load(io.w + at);
+    const R res = V::sub(V::load(io.y + at), V::load(io.z + at));
     // pybaselines clips the exponent at log(DBL_MAX); it never gets near with min(i, 50).
     const R arg = V::min(V::sub(zero, V::mul(scale, res)), V::set1(709.782712893384));
     const R nw = V::select(V::lt(res, zero), zero, V::exp(arg));
-    diff_step<V>(old, nw, s);
-    V::store(w_new + at, nw);
+    io.keep(at, old, nw, s);
   }
 };
 
@@ -186,7 +192,7 @@ template <class V>
 void weights_airpls(const double* y, const double* z, const double* w, double* w_new, std::size_t rows,
                     std::size_t lanes, const double* scale, double* diff_sq, double* old_sq) {
   for (std::size_t c = 0; c < lanes; c += V::width) {
-    const AirplsStep<V> step{y, z, w, w_new, V::load(scale + c)};
+    const AirplsStep<V> step{{y, z, w, w_new}, V::load(scale + c)};
     weight_columns<V>(rows, lanes, c, diff_sq, old_sq, step);
   }
 }
