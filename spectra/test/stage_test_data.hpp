@@ -15,35 +15,12 @@
 
 namespace ramanbench::test {
 
-struct Xy {
-  std::vector<double> x;
-  std::vector<double> y;
-};
-
 inline std::optional<std::filesystem::path> shared_xy(const std::string& stem) {
   const auto dir = shared_dir();
   if (!dir) return std::nullopt;
   auto p = *dir / "data" / "raman" / "xy" / (stem + ".xy");
   if (!std::filesystem::exists(p)) return std::nullopt;
   return p;
-}
-
-// '#' lines are comments; every other line holds "x y".
-inline std::optional<Xy> read_xy(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  Xy xy;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    double a = 0, b = 0;
-    if (ss >> a >> b) {
-      xy.x.push_back(a);
-      xy.y.push_back(b);
-    }
-  }
-  return xy;
 }
 
 inline std::optional<Xy> load_shared_xy(const std::string& stem) {

@@ -37,16 +37,11 @@ Spectrum read_xy(const std::filesystem::path& p, XUnit unit, double excitation_n
   Spectrum s;
   s.x_unit = unit;
   s.meta.excitation_nm = excitation_nm;
-  std::ifstream in(p);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    double a = 0, b = 0;
-    if (ss >> a >> b) {
-      s.x.push_back(a);
-      s.y.push_back(b);
-    }
+  auto d = test::read_xy(p);
+  EXPECT_TRUE(d) << p;
+  if (d) {
+    s.x = std::move(d->x);
+    s.y = std::move(d->y);
   }
   return s;
 }

@@ -35,24 +35,12 @@ ReferenceStandard standard(const std::string& name) {
   return s ? *s : ReferenceStandard{};
 }
 
-struct Xy {
-  std::vector<double> x, y;
-};
+using test::Xy;
 
 Xy read_xy(const std::filesystem::path& p) {
-  Xy d;
-  std::ifstream in(p);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    double a = 0, b = 0;
-    if (ss >> a >> b) {
-      d.x.push_back(a);
-      d.y.push_back(b);
-    }
-  }
-  return d;
+  auto d = test::read_xy(p);
+  EXPECT_TRUE(d) << p;
+  return d.value_or(Xy{});
 }
 
 void print(const std::string& name, const ShiftCorrection& c) {

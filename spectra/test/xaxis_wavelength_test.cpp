@@ -26,25 +26,12 @@ std::vector<EmissionLine> neon() {
   return l ? *l : std::vector<EmissionLine>{};
 }
 
-struct Xy {
-  std::vector<double> x, y;
-};
+using test::Xy;
 
-// Two numeric columns, '#' comments (the shared/data/raman/xy format).
 Xy read_xy(const std::filesystem::path& p) {
-  Xy d;
-  std::ifstream in(p);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    double a = 0, b = 0;
-    if (ss >> a >> b) {
-      d.x.push_back(a);
-      d.y.push_back(b);
-    }
-  }
-  return d;
+  auto d = test::read_xy(p);
+  EXPECT_TRUE(d) << p;
+  return d.value_or(Xy{});
 }
 
 // The BWTek export: `key;value` header lines, then a `Pixel;...` table (decimal comma or point).

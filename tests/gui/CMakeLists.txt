@@ -11,15 +11,13 @@ target_link_libraries(ramanbench_gui_test_driver PUBLIC ramanbench::gui ramanben
 
 add_executable(ramanbench_gui_no_blocking_test no_blocking_test.cpp)
 target_link_libraries(ramanbench_gui_no_blocking_test PRIVATE ramanbench_gui_test_driver ramanbench::core
-                      ramanbench_options GTest::gtest GTest::gtest_main)
-target_include_directories(ramanbench_gui_no_blocking_test PRIVATE ${CMAKE_SOURCE_DIR}/app/core/test)  # bench_fixtures.hpp
+                      ramanbench_test_support ramanbench_options GTest::gtest GTest::gtest_main)
 gtest_discover_tests(ramanbench_gui_no_blocking_test PROPERTIES LABELS gui_headless DISCOVERY_TIMEOUT 60)
 
 # The Laser panel's "at sample" line over DeviceBench with a simulated power meter.
 add_executable(ramanbench_gui_power_meter_panel_test power_meter_panel_test.cpp)
 target_link_libraries(ramanbench_gui_power_meter_panel_test PRIVATE ramanbench_gui_test_driver ramanbench::core
-                      ramanbench_options GTest::gtest GTest::gtest_main)
-target_include_directories(ramanbench_gui_power_meter_panel_test PRIVATE ${CMAKE_SOURCE_DIR}/app/core/test)
+                      ramanbench_test_support ramanbench_options GTest::gtest GTest::gtest_main)
 gtest_discover_tests(ramanbench_gui_power_meter_panel_test PROPERTIES LABELS gui_headless DISCOVERY_TIMEOUT 60)
 
 # app/gui must not include driver headers, GLFW or GL (docs/gui.md, "The no-blocking rule").

@@ -6,7 +6,7 @@
 #include <chrono>
 #include <thread>
 
-#include "bench_fixtures.hpp"
+#include "ramanbench/bench_fixtures.hpp"
 #include "ramanbench/gui/operator_ui.hpp"
 #include "ramanbench/gui_test/headless_driver.hpp"
 

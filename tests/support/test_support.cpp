@@ -4,6 +4,8 @@
 #include "ramanbench/base/assets.hpp"
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <random>
 #include <string_view>
 #include <unistd.h>
@@ -21,6 +23,23 @@ std::optional<std::filesystem::path> shared_dir() {
   std::error_code ec;
   if (std::filesystem::is_directory(p / "data", ec)) return std::filesystem::weakly_canonical(p, ec);
   return std::nullopt;
+}
+
+std::optional<Xy> read_xy(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  Xy xy;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double a = 0, b = 0;
+    if (ss >> a >> b) {
+      xy.x.push_back(a);
+      xy.y.push_back(b);
+    }
+  }
+  return xy;
 }
 
 std::filesystem::path test_data_dir() { return RAMANBENCH_TEST_DATA_DIR; }

@@ -9,7 +9,8 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
-#include "bench_fixtures.hpp"
+#include "ramanbench/bench_fixtures.hpp"
+#include "ramanbench/test_support.hpp"
 #include "ramanbench/instruments/device_catalog.hpp"
 #include "ramanbench/core/bench/spectrum_processing.hpp"
 #include "ramanbench/spectra/spectrum.hpp"
@@ -22,14 +23,8 @@ using namespace ramanbench::bench_test;
 
 namespace {
 
-// The repository's assets/, found upwards from the working directory (app/core/test in CTest).
-std::filesystem::path assets_dir() {
-  for (auto p = std::filesystem::current_path(); !p.empty(); p = p.parent_path()) {
-    if (std::filesystem::exists(p / "assets/scenarios")) return p / "assets";
-    if (p == p.parent_path()) break;
-  }
-  return "assets";
-}
+// The source tree's assets/, as the test binaries find it.
+std::filesystem::path assets_dir() { return ramanbench::test::source_assets_dir(); }
 const std::filesystem::path k_assets = assets_dir();
 
 struct Rig {

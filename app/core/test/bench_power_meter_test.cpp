@@ -10,7 +10,8 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
-#include "bench_fixtures.hpp"
+#include "ramanbench/bench_fixtures.hpp"
+#include "ramanbench/test_support.hpp"
 #include "ramanbench/instruments/device_catalog.hpp"
 #include "ramanbench/instruments/power_meter_hid.hpp"
 #include "ramanbench/instruments/power_meter_sim.hpp"
@@ -25,13 +26,8 @@ using namespace ramanbench::bench_test;
 
 namespace {
 
-std::filesystem::path assets_dir() {
-  for (auto p = std::filesystem::current_path(); !p.empty(); p = p.parent_path()) {
-    if (std::filesystem::exists(p / "assets/scenarios")) return p / "assets";
-    if (p == p.parent_path()) break;
-  }
-  return "assets";
-}
+// The source tree's assets/, as the test binaries find it.
+std::filesystem::path assets_dir() { return ramanbench::test::source_assets_dir(); }
 
 constexpr double k_coupling = 0.4;
 constexpr double k_noise_mw = 0.05;

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace ramanbench::test {
 
@@ -19,6 +20,13 @@ std::filesystem::path test_data_dir();
 // The assets folder (standards, scenarios, profiles) as the binary finds it: base::assets_dir(),
 // which for a test binary in the build tree is the source tree's assets/.
 std::filesystem::path source_assets_dir();
+
+// Two numeric columns of a text file ('#' lines are comments; every other line holds "x y"),
+// read without the project's own file readers; nullopt when the file cannot be opened.
+struct Xy {
+  std::vector<double> x, y;
+};
+std::optional<Xy> read_xy(const std::filesystem::path& path);
 
 // A fresh folder under the system temp dir, removed with everything in it on destruction.
 class TempDir {
