@@ -18,6 +18,7 @@
 #include "ramanbench/spectra/metadata_fields.hpp"
 #include "ramanbench/spectra/pipeline.hpp"
 #include "ramanbench/version.hpp"
+#include "ramanbench/base/units.hpp"
 
 namespace ramanbench::cli {
 namespace {
@@ -285,8 +286,7 @@ int run_process(const ProcessArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
     auto results = spectra::run_pipeline_batch(batch, *config);
     const double per_spectrum_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
-        static_cast<double>(members.size());
+        base::to_ms(std::chrono::steady_clock::now() - t0) / static_cast<double>(members.size());
     if (!results) {
       // One bad spectrum must not hide the others: fall back to one at a time.
       for (auto i : members) {

@@ -9,6 +9,7 @@
 #include "ramanbench/spectra/jcamp_format.hpp"
 #include "ramanbench/spectra/json_format.hpp"
 #include "ramanbench/spectra/metadata_fields.hpp"
+#include "ramanbench/base/units.hpp"
 
 namespace ramanbench::core {
 namespace {
@@ -78,12 +79,11 @@ Result<TimedResult> run_timed(const spectra::Spectrum& input, const spectra::Pip
     if (begin) {
       stage_start = clock::now();
     } else {
-      out.timings.push_back(
-          {std::string(stage), std::chrono::duration<double, std::milli>(clock::now() - stage_start).count()});
+      out.timings.push_back({std::string(stage), base::to_ms(clock::now() - stage_start)});
     }
   };
   auto r = spectra::run_pipeline(input, config, observer);
-  out.total_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  out.total_ms = base::to_ms(clock::now() - t0);
   if (!r) return tl::unexpected(r.error());
   out.result = std::move(*r);
   return out;

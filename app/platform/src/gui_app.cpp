@@ -14,6 +14,7 @@
 #include "ramanbench/core/bench/device_bench.hpp"
 #include "ramanbench/platform/settings.hpp"
 #include "ramanbench/platform/window.hpp"
+#include "ramanbench/base/units.hpp"
 
 namespace ramanbench::platform {
 namespace {
@@ -108,7 +109,7 @@ int run_gui(const GuiOptions& o) {
     ImGui::Render();
     ui_cpu_ms_sum += thread_cpu_ms() - cpu0;
     const auto gl_start = Clock::now();
-    ui_ms_sum += std::chrono::duration<double, std::milli>(gl_start - ui_start).count();
+    ui_ms_sum += base::to_ms(gl_start - ui_start);
     w.render();
     ++frame;
     const bool last_frame = o.frames > 0 && frame == o.frames;
@@ -120,12 +121,12 @@ int run_gui(const GuiOptions& o) {
     }
     const auto swap_start = Clock::now();
     w.swap();
-    swap_ms_sum += std::chrono::duration<double, std::milli>(Clock::now() - swap_start).count();
-    gl_ms_sum += std::chrono::duration<double, std::milli>(Clock::now() - gl_start).count();
+    swap_ms_sum += base::to_ms(Clock::now() - swap_start);
+    gl_ms_sum += base::to_ms(Clock::now() - gl_start);
     for (auto& c : commands)
       if (bench.submit(std::move(c)) == core::PushResult::dropped_full)
         fmt::print(stderr, "ramanbench gui: warning: command queue full, a command was dropped\n");
-    const double work_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    const double work_ms = base::to_ms(Clock::now() - start);
     work_ms_sum += work_ms;
     work_ms_max = std::max(work_ms_max, work_ms);
   }

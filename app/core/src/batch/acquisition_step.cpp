@@ -7,6 +7,7 @@
 
 #include "ramanbench/core/series/run_series.hpp"
 #include "ramanbench/spectra/metadata_fields.hpp"
+#include "ramanbench/base/units.hpp"
 
 namespace ramanbench::core::batch {
 
@@ -44,7 +45,7 @@ Result<instruments::SpectrumFrame> AcquisitionStep::acquire(instruments::Spectro
 }
 
 Result<void> AcquisitionStep::configure(instruments::Spectrometer& dev, double integration_ms, int accumulations) {
-  const auto us = std::chrono::microseconds(static_cast<long long>(std::llround(integration_ms * 1000)));
+  const auto us = base::microseconds_from_ms(integration_ms);
   if (dev.integration() != us)
     if (auto r = dev.set_integration(us); !r)
       return fail(r.error().code, fmt::format("integration_ms {}: {}", integration_ms, r.error().message));
@@ -182,7 +183,7 @@ Result<SummaryRow> AcquisitionStep::take_series(const Step& step, instruments::S
   progress_(fmt::format("{} {:.2f} nm repeat {}/{}: series of {}", s.name, ex.wavelength_nm, step.repeat, s.repeats,
                         *s.series_frames));
   so.frames = static_cast<std::uint64_t>(*s.series_frames);
-  so.integration = std::chrono::microseconds(static_cast<long long>(std::llround(integration_ms * 1000)));
+  so.integration = base::microseconds_from_ms(integration_ms);
   so.out = path;
   const auto before = laser_.snapshot();
   so.excitation_nm = before->status.actual_wavelength_nm.value_or(ex.wavelength_nm);

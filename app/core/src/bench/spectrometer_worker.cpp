@@ -7,16 +7,13 @@
 #include "ramanbench/core/bench/spectrum_processing.hpp"
 #include "ramanbench/spectra/formats.hpp"
 #include "ramanbench/spectra/metadata_fields.hpp"
+#include "ramanbench/base/units.hpp"
 
 namespace ramanbench::core::bench {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-instruments::Microseconds to_us(double ms) {
-  return std::chrono::duration_cast<instruments::Microseconds>(std::chrono::duration<double, std::milli>(ms));
-}
 
 }  // namespace
 
@@ -63,11 +60,11 @@ void SpectrometerWorker::publish_status() {
 
 void SpectrometerWorker::apply_settings() {
   if (!device_) return;
-  if (auto r = device_->set_integration(to_us(status_.integration_ms)); !r)
+  if (auto r = device_->set_integration(base::microseconds_from_ms(status_.integration_ms)); !r)
     warn("spectrometer: integration " + fmt::format("{:.1f} ms", status_.integration_ms) + ": " + r.error().message);
   if (auto r = device_->set_averaging(status_.accumulations); !r)
     warn("spectrometer: accumulations " + std::to_string(status_.accumulations) + ": " + r.error().message);
-  status_.integration_ms = std::chrono::duration<double, std::milli>(device_->integration()).count();
+  status_.integration_ms = base::to_ms(device_->integration());
   status_.accumulations = device_->averaging();
 }
 
@@ -211,7 +208,7 @@ void SpectrometerWorker::keep_frame(const instruments::SpectrumFrame& frame, std
   snap->wavelength_coeffs = device_->wavelength_coeffs();
   const double laser_nm = options_.light ? options_.light().wavelength_nm : 0.0;
   snap->excitation_nm = laser_nm > 0 ? std::optional<double>(laser_nm) : device_->excitation_nm();
-  snap->integration_ms = std::chrono::duration<double, std::milli>(frame.integration).count();
+  snap->integration_ms = base::to_ms(frame.integration);
   snap->accumulations = frame.averaged;
   snap->instrument = status_.model;
   snap->timestamp_utc = frame.timestamp_utc;

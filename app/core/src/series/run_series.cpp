@@ -8,6 +8,7 @@
 #include <ctime>
 
 #include "ramanbench/version.hpp"
+#include "ramanbench/base/units.hpp"
 
 namespace ramanbench::core::series {
 
@@ -64,7 +65,7 @@ Result<SeriesReport> run_series(instruments::Spectrometer& spectrometer, const S
   SeriesMetadata meta;
   meta.instrument = fmt::format("{} {}", id.vendor, id.model);
   meta.serial = id.serial;
-  meta.integration_ms = std::chrono::duration<double, std::milli>(spectrometer.integration()).count();
+  meta.integration_ms = base::to_ms(spectrometer.integration());
   meta.excitation_nm = options.excitation_nm ? options.excitation_nm : spectrometer.excitation_nm();
   meta.power_mw = options.power_mw;
   meta.start_time_utc = utc_now_iso8601();
