@@ -107,32 +107,12 @@ Scenario default_scenario(Geometry g) {
   return s;
 }
 
-Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
-  toml::table root;
-  try {
-    root = toml::parse(text, std::string(name));
-  } catch (const toml::parse_error& e) {
-    return fail(Errc::parse_error, fmt::format("{}:{}: {}", name, e.source().begin.line, e.description()));
-  }
-  Parser ps(name);
-  const auto* sensor_tbl = root["sensor"].as_table();
-  if (!sensor_tbl) return fail(Errc::parse_error, fmt::format("{}: missing table [sensor]", name));
-  const auto* geo_node = sensor_tbl->get("geometry");
-  if (!geo_node) return fail(Errc::parse_error, fmt::format("{}: [sensor] geometry: missing", name));
-  const auto geo = parse_geometry(geo_node->value<std::string>().value_or(""));
-  if (!geo) return ps.error(*geo_node, "sensor", "geometry", "must be \"mach-zehnder\" or \"butterfly\"");
-  Scenario sc = default_scenario(*geo);
-  sc.name = std::string(name);
+namespace {
 
-  for (auto&& [key, node] : root) {
-    const std::string_view k = key.str();
-    if (k != "sensor" && k != "truth" && k != "nominal" && k != "noise" && k != "filter")
-      return ps.error(node, "", k, "unknown table or key (sensor, truth, nominal, noise, filter)");
-    if (!node.is_table()) return ps.error(node, "", k, "must be a table");
-  }
-
-  // [sensor]
-  bool launch_given = false, pulse_given = false;
+// [sensor]: the geometry's timing, axes and pulses; the launch axis perpendicular to the rate axis.
+Result<void> parse_sensor(const Parser& ps, const toml::table& root, Scenario& sc, bool& pulse_given) {
+  const toml::table* sensor_tbl = root["sensor"].as_table();
+  bool launch_given = false;
   for (auto&& [key, node_ref] : *sensor_tbl) {
     const toml::node& node = node_ref;  // lambdas cannot capture structured bindings (C++20, clang 14)
     const std::string_view k = key.str();
@@ -195,8 +175,12 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
                     fmt::format("= {}: shorter than the sequence 2T = {} s", sc.sensor.cycle_s, 2 * sc.sensor.T_s));
   }
   sc.nominal.velocity_mps = sc.sensor.launch_velocity_mps;
+  return {};
+}
 
-  // [nominal], then [truth] (whose defaults are the nominal values).
+// [nominal] (values and NAME_sigma priors), then [truth], whose defaults are the nominal values.
+Result<void> parse_parameters(const Parser& ps, const toml::table& root, Scenario& sc, bool pulse_given) {
+  const toml::table* sensor_tbl = root["sensor"].as_table();
   auto params = [&](std::string_view table, ModelParams<double>& value, ModelParams<double>* sigma) -> Result<void> {
     const auto* tbl = root[table].as_table();
     if (!tbl) return {};
@@ -252,8 +236,11 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
     return ps.error(n ? *n : root, "sensor", "pi2_pulse_s",
                     fmt::format("pulses of {} s do not fit into T = {} s", sc.sensor.pi2_pulse_s, sc.sensor.T_s));
   }
+  return {};
+}
 
-  // [noise]
+// [noise]: the simulated world's read-out noise and seed.
+Result<void> parse_noise(const Parser& ps, const toml::table& root, Scenario& sc) {
   if (const auto* tbl = root["noise"].as_table()) {
     for (auto&& [key, node] : *tbl) {
       const std::string_view k = key.str();
@@ -282,9 +269,12 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
   if (sc.noise.probability_sigma <= 0 && sc.noise.atom_number <= 0)
     return fail(Errc::invalid_argument, fmt::format("{}: [noise] probability_sigma: must be positive when "
                                                     "atom_number is 0 (a noise-free read-out cannot be filtered)",
-                                                    name));
+                                                    ps.name_));
+  return {};
+}
 
-  // [filter]
+// [filter]: what the filter assumes and how it is tuned.
+Result<void> parse_filter(const Parser& ps, const toml::table& root, Scenario& sc) {
   if (const auto* tbl = root["filter"].as_table()) {
     for (auto&& [key, node_ref] : *tbl) {
       const toml::node& node = node_ref;
@@ -358,7 +348,41 @@ Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
     return fail(Errc::invalid_argument,
                 fmt::format("{}: [filter] probability_sigma: must be positive when atom_number "
                             "is 0 (a filter that assumes a noise-free read-out cannot weigh shots)",
-                            name));
+                            ps.name_));
+  return {};
+}
+
+}  // namespace
+
+Result<Scenario> parse_scenario(std::string_view text, std::string_view name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string(name));
+  } catch (const toml::parse_error& e) {
+    return fail(Errc::parse_error, fmt::format("{}:{}: {}", name, e.source().begin.line, e.description()));
+  }
+  Parser ps(name);
+  const auto* sensor_tbl = root["sensor"].as_table();
+  if (!sensor_tbl) return fail(Errc::parse_error, fmt::format("{}: missing table [sensor]", name));
+  const auto* geo_node = sensor_tbl->get("geometry");
+  if (!geo_node) return fail(Errc::parse_error, fmt::format("{}: [sensor] geometry: missing", name));
+  const auto geo = parse_geometry(geo_node->value<std::string>().value_or(""));
+  if (!geo) return ps.error(*geo_node, "sensor", "geometry", "must be \"mach-zehnder\" or \"butterfly\"");
+  Scenario sc = default_scenario(*geo);
+  sc.name = std::string(name);
+
+  for (auto&& [key, node] : root) {
+    const std::string_view k = key.str();
+    if (k != "sensor" && k != "truth" && k != "nominal" && k != "noise" && k != "filter")
+      return ps.error(node, "", k, "unknown table or key (sensor, truth, nominal, noise, filter)");
+    if (!node.is_table()) return ps.error(node, "", k, "must be a table");
+  }
+
+  bool pulse_given = false;
+  if (auto r = parse_sensor(ps, root, sc, pulse_given); !r) return tl::unexpected(r.error());
+  if (auto r = parse_parameters(ps, root, sc, pulse_given); !r) return tl::unexpected(r.error());
+  if (auto r = parse_noise(ps, root, sc); !r) return tl::unexpected(r.error());
+  if (auto r = parse_filter(ps, root, sc); !r) return tl::unexpected(r.error());
   return sc;
 }
 
