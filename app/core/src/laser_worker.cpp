@@ -35,8 +35,8 @@ std::future<Result<void>> LaserWorker::submit(LaserCommandKind kind, double valu
     c.reply.answer(fail(Errc::cancelled, "laser worker stopped"));
     return f;
   }
-  if (worker_.submit(std::move(c)) == PushResult::dropped_full)
-    c.reply.answer(fail(Errc::cancelled, "laser command queue full"));  // a refused command is left intact
+  if (auto refused = worker_.queue().try_push_or_return(std::move(c)).second)
+    refused->reply.answer(fail(Errc::cancelled, "laser command queue full"));
   return f;
 }
 

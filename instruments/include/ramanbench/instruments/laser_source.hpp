@@ -1,5 +1,9 @@
 // The LaserSource interface: what the app core needs from an excitation laser, whatever the
 // transport. Units are in the names; every call returns a Result, never throws.
+//
+// Thread contract: not thread-safe. One thread owns a LaserSource and makes every call on it
+// (core::LaserWorker or bench::LaserControl; docs/architecture.md, "Device workers"); others
+// read that thread's published snapshots.
 #pragma once
 
 #include <chrono>

@@ -8,6 +8,10 @@
 // interface takes set_wavelength_nm() and a profile maps it onto that word: the `optical`
 // profile (default) sends the wavelength in whole nm (785 nm -> [3, 17]), the `rf` profile
 // refuses wavelengths and takes set_frequency_mhz() (1-6000 MHz), as the RF sensor expects.
+//
+// Thread contract: not thread-safe. One thread owns a PowerMeter and makes every call on it
+// (the bench's PowerMeterWorker or the batch runner; docs/architecture.md, "Device workers");
+// read_power() waits out the meter's poll interval on that thread.
 #pragma once
 
 #include <chrono>

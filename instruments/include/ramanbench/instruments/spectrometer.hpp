@@ -1,6 +1,11 @@
 // The Spectrometer interface every driver and simulator implements: identity, pixel axis
 // from the device's own calibration, integration time, averaging, cancellable acquisition,
 // detector temperature/cooler and a built-in laser where the hardware has them.
+//
+// Thread contract: not thread-safe. One thread owns a Spectrometer and makes every call on it
+// (the bench's SpectrometerWorker, the batch runner or the series recorder's producer;
+// docs/architecture.md, "Device workers"). The one thing another thread may do is request a
+// stop on the stop_token passed to acquire(), which ends the acquisition within one exposure.
 #pragma once
 
 #include <chrono>

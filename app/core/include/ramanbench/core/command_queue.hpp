@@ -37,8 +37,11 @@ class CommandQueue {
  public:
   explicit CommandQueue(std::size_t capacity) : capacity_(std::max<std::size_t>(capacity, 1)) {}
 
-  // A refused command (dropped_full) is left as it was, so the caller can answer it.
-  PushResult try_push(T&& command) {
+  PushResult try_push(T command) { return try_push_or_return(std::move(command)).first; }
+
+  // As try_push; a command refused because the queue is full comes back, so a caller whose
+  // command carries a reply can answer it.
+  std::pair<PushResult, std::optional<T>> try_push_or_return(T command) {
     PushResult result = PushResult::queued;
     {
       std::lock_guard lock(mutex_);
@@ -52,7 +55,7 @@ class CommandQueue {
           *same = std::move(command);
           result = PushResult::coalesced;
         } else if (items_.size() >= capacity_) {
-          return PushResult::dropped_full;
+          return {PushResult::dropped_full, std::move(command)};
         } else {
           items_.push_back(std::move(command));
         }
@@ -67,12 +70,12 @@ class CommandQueue {
         }
         items_.push_back(std::move(command));  // may exceed capacity only with safety commands
       } else {
-        if (items_.size() >= capacity_) return PushResult::dropped_full;
+        if (items_.size() >= capacity_) return {PushResult::dropped_full, std::move(command)};
         items_.push_back(std::move(command));
       }
     }
     ready_.notify_one();
-    return result;
+    return {result, std::nullopt};
   }
 
   std::optional<T> try_pop() {

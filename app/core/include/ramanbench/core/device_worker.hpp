@@ -58,7 +58,7 @@ class DeviceWorker {
   }
   [[nodiscard]] bool running() const { return thread_.joinable(); }
 
-  PushResult submit(Command&& command) { return queue_.try_push(std::move(command)); }
+  PushResult submit(Command command) { return queue_.try_push(std::move(command)); }
   [[nodiscard]] std::vector<Command> pending() const { return queue_.pending(); }
   [[nodiscard]] std::stop_token stop_token() const { return thread_.get_stop_token(); }
 
