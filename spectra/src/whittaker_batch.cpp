@@ -2,7 +2,6 @@
 // single-spectrum iteration (same update rules, own iteration count and stopping); a lane
 // whose spectrum has finished is refilled with the next one at once, so the registers stay
 // full however uneven the iteration counts are.
-#include <functional>
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
@@ -27,15 +26,6 @@ struct Config {
   double p = 0;  // asls
 };
 
-// A method's parameters with the iteration's (lam, order, limits, backend) copied in.
-template <class P>
-P with_iteration(const IterationParams& it, const std::function<void(P&)>& more = {}) {
-  P p;
-  static_cast<IterationParams&>(p) = it;
-  if (more) more(p);
-  return p;
-}
-
 struct Lane {
   std::ptrdiff_t spectrum = -1;  // -1: idle
   int solves = 0;
@@ -58,9 +48,13 @@ Result<void> validate_batch(std::span<const std::span<const double>> ys, const I
 Result<BaselineResult> run_single(std::span<const double> y, const Config& cfg) {
   const auto& it = cfg.it;
   switch (cfg.kind) {
-    case Kind::asls: return asls(y, with_iteration<AslsParams>(it, [&](AslsParams& a) { a.p = cfg.p; }));
-    case Kind::arpls: return arpls(y, with_iteration<ArplsParams>(it));
-    case Kind::airpls: return airpls(y, with_iteration<AirplsParams>(it));
+    case Kind::asls: {
+      auto a = detail::with_iteration<AslsParams>(it);
+      a.p = cfg.p;
+      return asls(y, a);
+    }
+    case Kind::arpls: return arpls(y, detail::with_iteration<ArplsParams>(it));
+    case Kind::airpls: return airpls(y, detail::with_iteration<AirplsParams>(it));
   }
   return fail(Errc::invalid_argument, "batch: unknown method");
 }

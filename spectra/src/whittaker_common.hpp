@@ -18,6 +18,15 @@ namespace ramanbench::spectra::detail {
 
 using IterationParams = PenalizedParams;
 
+// A method's parameters with the shared ones (lam, order, limits, backend, fidelity) from `it`
+// and the method's own left at their defaults.
+template <class P>
+P with_iteration(const IterationParams& it) {
+  P p;
+  static_cast<IterationParams&>(p) = it;
+  return p;
+}
+
 // lam, diff_order, max_iter, tol, the length of y and its finiteness. `what` names y.
 Result<void> validate(std::span<const double> y, const IterationParams& p, std::string_view what = "y");
 Result<void> validate_open_unit(double value, std::string_view name);  // value in (0, 1)

@@ -14,9 +14,7 @@ namespace {
 // The method's parameters at `lam`, the rest from the search's.
 template <class P>
 P at_lam(const LambdaSearchParams& p, double lam, Fidelity fidelity) {
-  P m;
-  static_cast<PenalizedParams&>(m) = {lam, p.diff_order, p.max_iter, p.tol, p.backend, fidelity};
-  return m;
+  return detail::with_iteration<P>({lam, p.diff_order, p.max_iter, p.tol, p.backend, fidelity});
 }
 
 Result<BaselineResult> run_method(std::span<const double> y, const LambdaSearchParams& p, double lam,

@@ -53,14 +53,17 @@ void LaserWorker::handle(LaserCommand& c) {
 std::chrono::milliseconds LaserWorker::step(std::stop_token) {
   take_lease_renewal();
   const auto wait = poller_.step(!answered_.empty());
-  for (auto& [reply, r] : answered_) reply.answer(std::move(r));
-  answered_.clear();
+  answer_all();
   return wait;
 }
 
-void LaserWorker::finish() {
+void LaserWorker::answer_all() {
   for (auto& [reply, r] : answered_) reply.answer(std::move(r));
   answered_.clear();
+}
+
+void LaserWorker::finish() {
+  answer_all();
   final_state_ = poller_.shut_down();
 }
 

@@ -45,7 +45,7 @@ class Runner {
     auto record = RunRecord::open(opt_.out_dir, opt_.resume, plan_, steps_, [this](const std::string& l) { log(l); });
     if (!record) return tl::unexpected(record.error());
     record_.emplace(std::move(*record));
-    report_.resumed_done = opt_.resume ? record_->done().size() : 0;
+    report_.resumed_done = record_->done().size();  // empty on a new run
     report_.summary_csv = opt_.out_dir / "summary.csv";
     record_->event("start", fmt::format("{} spectra planned, {} done", steps_.size(), record_->done().size()));
 

@@ -23,13 +23,17 @@ LaserLight LaserControl::light() const {
   return l ? *l : LaserLight{};
 }
 
-void LaserControl::handle(UiCommand& c) {
+void LaserControl::take_lease_renewal() {
   if (renew_.exchange(false, std::memory_order_relaxed) && poller_) poller_->renew_lease();
+}
+
+void LaserControl::handle(UiCommand& c) {
+  take_lease_renewal();
   std::visit([this](const auto& v) { on(v); }, c);
 }
 
 std::chrono::milliseconds LaserControl::step(std::stop_token) {
-  if (renew_.exchange(false, std::memory_order_relaxed) && poller_) poller_->renew_lease();
+  take_lease_renewal();
   const bool changed = !outcomes_.empty();
   const auto wait = poller_ ? poller_->step(changed) : options_.worker.poll_period;
   for (auto& o : outcomes_) {

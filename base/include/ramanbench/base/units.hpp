@@ -10,7 +10,6 @@
 namespace ramanbench::base {
 
 using Milliseconds = std::chrono::duration<double, std::milli>;  // fractional ms, as shown and typed
-using Seconds = std::chrono::duration<double>;
 
 // A duration as fractional milliseconds, for display, files and logs.
 template <class Rep, class Period>

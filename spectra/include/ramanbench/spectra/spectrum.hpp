@@ -11,10 +11,11 @@
 #include <vector>
 
 #include "ramanbench/base/error.hpp"
+#include "ramanbench/base/units.hpp"
 
 namespace ramanbench::spectra {
 
-using Milliseconds = std::chrono::duration<double, std::milli>;
+using base::Milliseconds;
 
 enum class XUnit { pixel, wavelength_nm, raman_shift_cm1 };
 

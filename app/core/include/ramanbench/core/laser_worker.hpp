@@ -96,6 +96,7 @@ class LaserWorker final : DeviceHandler<LaserCommand> {
   std::chrono::milliseconds step(std::stop_token stop) override;
   void finish() override;
   void take_lease_renewal();
+  void answer_all();  // the commands run since the last poll, after it
 
   LaserPoller poller_;
   std::atomic<bool> renew_{false};

@@ -74,6 +74,7 @@ class LaserControl final : DeviceHandler<UiCommand> {
   template <class Other>
   void on(const Other&) {}  // not a laser command
 
+  void take_lease_renewal();
   void send(LaserCommandKind kind, double value, std::string what);
   void disconnect();
   void publish(bool force);
